@@ -1,0 +1,3 @@
+"""PLACEHOLDER: replaced by the plotting helper."""
+def plot(*a, **k):
+    raise NotImplementedError
