@@ -275,7 +275,8 @@ class PolygonMap:
         1.0
         """
         data, label = _load_json(source)
-        name = name or str(data.get("name") or data.get("properties", {}).get("name") or label)
+        name = name or str(data.get("name") or (data.get("properties") or {}).get("name")
+                           or label)
         kind = data.get("type")
         if kind == "FeatureCollection":
             boundary, obstacles = None, []

@@ -1,0 +1,30 @@
+"""Every docstring example in the installed package runs and prints what it shows."""
+
+from __future__ import annotations
+
+import doctest
+import importlib
+import pkgutil
+
+import pytest
+
+import polyplan
+
+MODULES = sorted(
+    m.name for m in pkgutil.walk_packages(polyplan.__path__, prefix="polyplan.")
+    if m.name not in {"polyplan.__main__"}
+)
+
+
+@pytest.mark.parametrize("name", MODULES)
+def test_docstring_examples(name):
+    module = importlib.import_module(name)
+    result = doctest.testmod(module, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
+    assert result.failed == 0, f"{result.failed} docstring example(s) failed in {name}"
+
+
+def test_public_names_have_examples():
+    missing = [n for n in ("PolygonMap", "VisibilityGraph", "PlanResult", "shortest_path",
+                           "random_world")
+               if ">>>" not in (getattr(polyplan, n).__doc__ or "")]
+    assert not missing, f"public names without a docstring example: {missing}"
