@@ -1,3 +1,281 @@
-"""PLACEHOLDER: replaced by the plotting helper."""
-def plot(*a, **k):
-    raise NotImplementedError
+"""Drawing polygon maps, roadmaps and planned paths with matplotlib.
+
+matplotlib is imported inside :func:`plot`, so ``import polyplan`` stays cheap and never picks
+a GUI backend; nothing here calls ``plt.show()``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import shapely
+from shapely.geometry import Polygon
+from shapely.geometry.polygon import orient
+
+from .errors import InvalidQueryError
+from .polygon_map import PolygonMap
+from .result import PlanResult, Status
+
+if TYPE_CHECKING:
+    import networkx as nx
+    from matplotlib.axes import Axes
+
+__all__ = ["plot"]
+
+_FREE = "white"
+_BLOCKED = "#b4b4b4"
+_EDGE = "#5a5a5a"
+_ROADMAP = "#8fb0d3"
+
+# Optimal planners return the same path, so equal paths would hide each other: earlier
+# results are drawn wider and underneath, later ones narrower on top.
+_WIDEST, _NARROWEST = 4.5, 1.5
+
+
+def _polygons(geom: Any) -> list[Polygon]:
+    if geom is None or geom.is_empty:
+        return []
+    if isinstance(geom, Polygon):
+        return [geom]
+    out: list[Polygon] = []
+    for part in getattr(geom, "geoms", ()):
+        out.extend(_polygons(part))
+    return out
+
+
+def _geometry_path(geom: Any):
+    """One matplotlib Path for all polygons of ``geom``, holes included.
+
+    Exteriors are made counter-clockwise and holes clockwise, so the holes stay empty under
+    both the non-zero and the even-odd fill rule.
+    """
+    from matplotlib.path import Path
+
+    verts, codes = [], []
+    for poly in _polygons(geom):
+        poly = orient(poly, 1.0)
+        for ring in [poly.exterior, *poly.interiors]:
+            xy = np.asarray(ring.coords, dtype=float)
+            if len(xy) < 4:
+                continue
+            c = np.full(len(xy), Path.LINETO, dtype=Path.code_type)
+            c[0], c[-1] = Path.MOVETO, Path.CLOSEPOLY
+            verts.append(xy)
+            codes.append(c)
+    if not verts:
+        return None
+    return Path(np.concatenate(verts), np.concatenate(codes))
+
+
+def _add_geometry(ax: Axes, geom: Any, **style: Any) -> None:
+    from matplotlib.patches import PathPatch
+
+    path = _geometry_path(geom)
+    if path is not None:
+        ax.add_patch(PathPatch(path, **style))
+
+
+def _roadmap_segments(roadmap: nx.Graph) -> np.ndarray:
+    try:
+        pos = {n: d["pos"] for n, d in roadmap.nodes(data=True)}
+    except KeyError:
+        raise InvalidQueryError(
+            "roadmap has a node without the attribute 'pos'; give a roadmap built by a "
+            "polyplan planner (planner.graph), whose nodes carry pos=(x, y)"
+        ) from None
+    except AttributeError:
+        raise InvalidQueryError(
+            f"roadmap must be a networkx graph, got {type(roadmap).__name__}; pass "
+            "planner.graph"
+        ) from None
+    segs = np.array([(pos[u], pos[v]) for u, v in roadmap.edges()], dtype=float)
+    return segs.reshape(-1, 2, 2)
+
+
+def _legend_label(res: PlanResult, label: str) -> str:
+    if res.status is Status.SOLVED:
+        return f"{label}: {res.length:.6g}"
+    if res.status is Status.NO_PATH:
+        return f"{label}: no path"
+    return f"{label}: no path ({res.status.value.replace('_', ' ')})"
+
+
+def _default_figsize(pmap: PolygonMap, legend_chars: int = 30) -> tuple[float, float]:
+    """Figure size in inches for a map with a legend of this many characters to its right."""
+    xmin, ymin, xmax, ymax = pmap.bounds
+    aspect = (ymax - ymin) / max(xmax - xmin, 1e-300)
+    # Very tall or flat maps are clamped to a sane shape; the legend's width is estimated
+    # from its longest label (layout engines do not make room for a legend outside the axes
+    # once the equal aspect has shrunk them).
+    height = float(np.clip(7.0 * aspect, 3.0, 9.0))
+    width = height / max(aspect, 1e-300) if aspect > 1 else 7.0
+    legend = 0.6 + 0.075 * legend_chars if legend_chars else 0.0
+    return float(np.clip(width, 3.0, 7.0)) + legend + 0.8, height + 0.7
+
+
+def plot(
+    pmap: PolygonMap,
+    *results: PlanResult,
+    roadmap: nx.Graph | None = None,
+    ax: Axes | None = None,
+    show_vertices: bool = False,
+    labels: Sequence[str] | None = None,
+    title: str | None = None,
+) -> Axes:
+    """Draw a polygon map, optionally a roadmap, and the paths of planner results.
+
+    Free space is white; obstacles and the area outside the boundary are grey. Each result
+    gets a coloured polyline with markers at its start (circle) and goal (star) and a legend
+    entry ``"planner: length"``; a result without a path gets the entry
+    ``"planner: no path"`` only. The legend sits outside the map, to its right.
+
+    Parameters
+    ----------
+    pmap : PolygonMap
+        The map to draw.
+    *results : PlanResult
+        Results to draw, in order; later paths are drawn narrower and on top, so paths that
+        coincide stay visible.
+    roadmap : networkx.Graph, optional
+        A roadmap following the graph convention of :mod:`polyplan.roadmap` (node
+        attribute ``"pos"``), e.g. ``planner.graph``; drawn as thin light lines under the
+        paths.
+    ax : matplotlib Axes, optional
+        Where to draw; by default a new figure (from ``matplotlib.pyplot``) sized to the map.
+    show_vertices : bool, default False
+        Mark every vertex of the free space's rings.
+    labels : sequence of str, optional
+        Legend names, one per result, instead of the planners' registry names (useful when
+        one planner is run with different options).
+    title : str, optional
+        Axes title; defaults to ``pmap.name``. Pass ``""`` for none.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on, with equal aspect. ``ax.lines`` holds one line per solved result.
+
+    Raises
+    ------
+    InvalidQueryError
+        When ``pmap`` is not a PolygonMap, a result is not a PlanResult, ``labels`` has the
+        wrong length, or ``roadmap`` lacks node positions.
+
+    Examples
+    --------
+    >>> import polyplan
+    >>> pmap = polyplan.datasets.load("office")
+    >>> vg = polyplan.VisibilityGraph(pmap)
+    >>> res = vg.query((2.0, 2.0), (27.0, 17.0))
+    >>> ax = polyplan.plot(pmap, res, roadmap=vg.graph)
+    >>> len(ax.lines), ax.get_legend().get_texts()[0].get_text().startswith("visibility_graph")
+    (1, True)
+    >>> ax.figure.savefig("office.png")  # doctest: +SKIP
+    """
+    from matplotlib.collections import LineCollection
+    from matplotlib.lines import Line2D
+
+    if not isinstance(pmap, PolygonMap):
+        raise InvalidQueryError(
+            f"pmap must be a polyplan.PolygonMap, got {type(pmap).__name__}"
+        )
+    for i, res in enumerate(results):
+        if not isinstance(res, PlanResult):
+            raise InvalidQueryError(
+                f"result {i} must be a polyplan.PlanResult, got {type(res).__name__}; pass "
+                "the return values of planner.query(...)"
+            )
+    if labels is None:
+        names = [res.planner for res in results]
+    else:
+        names = [str(s) for s in labels]
+        if len(names) != len(results):
+            raise InvalidQueryError(
+                f"labels has {len(names)} entries for {len(results)} results; give one "
+                "label per result"
+            )
+
+    result_texts = [_legend_label(res, name) for res, name in zip(results, names, strict=True)]
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        chars = max((len(t) for t in result_texts), default=0)
+        _, ax = plt.subplots(figsize=_default_figsize(pmap, chars), layout="tight")
+
+    xmin, ymin, xmax, ymax = pmap.bounds
+    pad = 0.03 * max(xmax - xmin, ymax - ymin)
+    frame = shapely.box(xmin - pad, ymin - pad, xmax + pad, ymax + pad)
+    _add_geometry(ax, frame.difference(pmap.boundary), facecolor=_BLOCKED, edgecolor="none",
+                  zorder=0)
+    _add_geometry(ax, pmap.free_space, facecolor=_FREE, edgecolor="none", zorder=0)
+    _add_geometry(ax, shapely.MultiPolygon(list(pmap.obstacles)), facecolor=_BLOCKED,
+                  edgecolor=_EDGE, linewidth=0.8, zorder=1)
+    _add_geometry(ax, pmap.boundary, facecolor="none", edgecolor=_EDGE, linewidth=1.0,
+                  zorder=1)
+
+    if roadmap is not None:
+        segs = _roadmap_segments(roadmap)
+        if len(segs):
+            # A dense roadmap drawn opaque hides the map under it; fade it with its size.
+            alpha = float(np.clip(0.7 * np.sqrt(600 / len(segs)), 0.08, 0.7))
+            ax.add_collection(LineCollection(segs, colors=_ROADMAP, linewidths=0.5,
+                                             alpha=alpha, zorder=2))
+    if show_vertices and len(pmap.vertices):
+        v = pmap.vertices
+        ax.scatter(v[:, 0], v[:, 1], s=6, color=_EDGE, linewidths=0, zorder=3)
+
+    cmap = _colours(len(results))
+    handles: list[Any] = []
+    texts: list[str] = []
+    solved = [res for res in results if res.status is Status.SOLVED]
+    widths = np.linspace(_WIDEST, _NARROWEST, len(solved)) if len(solved) > 1 else [2.5]
+    k = 0
+    for i, (res, text) in enumerate(zip(results, result_texts, strict=True)):
+        colour = cmap[i]
+        if res.status is Status.SOLVED:
+            (line,) = ax.plot(res.path[:, 0], res.path[:, 1], color=colour, lw=widths[k],
+                              solid_capstyle="round", solid_joinstyle="round", alpha=0.9,
+                              zorder=4 + k)
+            handles.append(line)
+            k += 1
+        else:
+            # A handle that is never added to the axes: the legend lists the failure
+            # without drawing anything on the map.
+            handles.append(Line2D([], [], color=colour, lw=2.0, ls=":"))
+        texts.append(text)
+
+    ends = {}
+    for res in solved:
+        ends.setdefault(("start", *res.path[0]), res.path[0])
+        ends.setdefault(("goal", *res.path[-1]), res.path[-1])
+    marker_z = 5 + len(solved)
+    for role, marker, size, face in (("start", "o", 70, "white"), ("goal", "*", 200, "#ffd21f")):
+        pts = np.array([p for key, p in ends.items() if key[0] == role]).reshape(-1, 2)
+        if len(pts):
+            ax.scatter(pts[:, 0], pts[:, 1], s=size, marker=marker, facecolor=face,
+                       edgecolor="black", linewidths=1.2, zorder=marker_z)
+            handles.append(Line2D([], [], ls="none", marker=marker, markersize=size ** 0.5,
+                                  markerfacecolor=face, markeredgecolor="black"))
+            texts.append(role)
+
+    ax.set_xlim(xmin - pad, xmax + pad)
+    ax.set_ylim(ymin - pad, ymax + pad)
+    ax.set_aspect("equal")
+    if title is None:
+        title = pmap.name
+    if title:
+        ax.set_title(title)
+    if handles:
+        ax.legend(handles, texts, loc="upper left", bbox_to_anchor=(1.02, 1.0),
+                  borderaxespad=0.0, frameon=False, fontsize="small")
+    return ax
+
+
+def _colours(n: int) -> list[Any]:
+    from matplotlib import colormaps
+
+    # tab10 is the most distinguishable palette; beyond ten results fall back to tab20.
+    cmap = colormaps["tab10" if n <= 10 else "tab20"]
+    return [cmap(i % cmap.N) for i in range(n)]

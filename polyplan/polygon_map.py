@@ -275,13 +275,29 @@ class PolygonMap:
         1.0
         """
         data, label = _load_json(source)
+        if not isinstance(data, dict):
+            raise InvalidMapError(
+                f"{label or 'GeoJSON input'} holds a JSON {type(data).__name__}, not a GeoJSON "
+                "object; give a Polygon or a FeatureCollection"
+            )
         name = name or str(data.get("name") or (data.get("properties") or {}).get("name")
                            or label)
         kind = data.get("type")
         if kind == "FeatureCollection":
             boundary, obstacles = None, []
-            for k, feat in enumerate(data.get("features", [])):
-                role = (feat.get("properties") or {}).get("role")
+            feats = data.get("features")
+            if not isinstance(feats, list):
+                raise InvalidMapError(
+                    "the FeatureCollection's 'features' must be a list of GeoJSON features"
+                )
+            for k, feat in enumerate(feats):
+                props = feat.get("properties") if isinstance(feat, dict) else None
+                if not isinstance(feat, dict) or not isinstance(props or {}, dict):
+                    raise InvalidMapError(
+                        f"feature {k} must be an object whose 'properties' object holds its "
+                        "role ('boundary' or 'obstacle')"
+                    )
+                role = (props or {}).get("role")
                 geom = _geojson_shape(feat.get("geometry"), f"feature {k}")
                 if role == "boundary":
                     if boundary is not None:
@@ -331,9 +347,9 @@ class PolygonMap:
         (0.0, 0.0, 4.0, 4.0)
         """
         text, label = str(source), ""
-        if isinstance(source, Path) or (len(text) < 4096 and Path(text).is_file()):
-            label = Path(text).stem
-            text = Path(text).read_text()
+        looks_like_wkt = text.lstrip()[:12].upper().startswith(("POLYGON", "MULTIPOLYGON"))
+        if isinstance(source, Path) or not looks_like_wkt:
+            text, label = _read_text(Path(text)), Path(text).stem
         try:
             geom = shapely.from_wkt(text.strip())
         except shapely.errors.GEOSException as exc:
@@ -638,17 +654,21 @@ def _points(points: Any, what: str) -> np.ndarray:
     return pts
 
 
+def _read_text(path: Path) -> str:
+    try:
+        return path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise InvalidMapError(f"map file {path} is not UTF-8 text") from exc
+    except OSError as exc:
+        raise InvalidMapError(f"cannot read map file {path}: {exc.strerror or exc}") from exc
+
+
 def _load_json(source: str | Path | dict) -> tuple[dict, str]:
     if isinstance(source, dict):
         return source, ""
     text = str(source)
-    if isinstance(source, Path) or not text.lstrip().startswith("{"):
-        path = Path(text)
-        try:
-            raw = path.read_text()
-        except OSError as exc:
-            raise InvalidMapError(f"cannot read map file {path}: {exc.strerror}") from exc
-        label = path.stem
+    if isinstance(source, Path) or not text.lstrip().startswith(("{", "[")):
+        raw, label = _read_text(Path(text)), Path(text).stem
     else:
         raw, label = text, ""
     try:
@@ -660,6 +680,8 @@ def _load_json(source: str | Path | dict) -> tuple[dict, str]:
 
 
 def _geojson_shape(geom: Any, what: str) -> Any:
+    if not isinstance(geom, dict):
+        raise InvalidMapError(f"{what} is missing or not a GeoJSON geometry object")
     try:
         return shape(geom)
     except (AttributeError, KeyError, TypeError, ValueError, IndexError,

@@ -119,7 +119,7 @@ def random_world(
                 continue
             grown = poly.buffer(0.01 * r)
             # Only obstacles whose centres are within two radii can touch this one.
-            near = [q for q, (qx, qy) in zip(placed, centres)
+            near = [q for q, (qx, qy) in zip(placed, centres, strict=True)
                     if (qx - cx) ** 2 + (qy - cy) ** 2 < (2.05 * r) ** 2]
             if any(grown.intersects(q) for q in near):
                 continue

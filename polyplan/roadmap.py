@@ -83,7 +83,7 @@ def make_roadmap(
         g.add_node(i, **data)
     if len(e):
         w = np.hypot(*(pos[e[:, 0]] - pos[e[:, 1]]).T)
-        g.add_weighted_edges_from(zip(e[:, 0].tolist(), e[:, 1].tolist(), w.tolist()))
+        g.add_weighted_edges_from(zip(e[:, 0].tolist(), e[:, 1].tolist(), w.tolist(), strict=True))
     return nx.freeze(g)
 
 
@@ -140,7 +140,7 @@ class RoadmapArrays:
         n = graph.number_of_nodes()
         pos = np.array([graph.nodes[i]["pos"] for i in range(n)], dtype=float).reshape(n, 2)
         if graph.number_of_edges():
-            u, v, w = (np.array(a) for a in zip(*graph.edges(data="weight")))
+            u, v, w = (np.array(a) for a in zip(*graph.edges(data="weight"), strict=True))
         else:
             u = v = np.empty(0, np.int64)
             w = np.empty(0)

@@ -1,0 +1,414 @@
+"""The ``polyplan`` command: run the planners on a map from the shell.
+
+``polyplan demo`` runs every registered planner on one query and draws them all;
+``polyplan plan MAP --start X,Y --goal X,Y`` answers one query; ``polyplan maps`` lists the
+shipped maps. Bad input exits with status 2 and one line ``polyplan: error: ...`` on stderr;
+a query without a path exits with status 1.
+
+Examples
+--------
+>>> from polyplan.cli import main
+>>> main(["plan", "office", "--start", "2,2", "--goal", "27,17", "--json"])  # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+from collections.abc import Sequence
+from importlib.metadata import entry_points
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import shapely
+
+from . import __version__, datasets
+from .errors import PolyplanError
+from .polygon_map import PolygonMap
+from .registry import PLANNERS
+from .result import PlanResult
+
+__all__ = ["main"]
+
+PROG = "polyplan"
+
+#: Hand-picked demo queries of shipped maps; any other map gets one chosen by
+#: :func:`_demo_query`.
+DEMO_QUERIES: dict[str, tuple[tuple[float, float], tuple[float, float]]] = {
+    "office": ((2.0, 2.0), (27.0, 17.0)),  # room to room along the corridor, between desks
+    "cluttered": ((1.0, 1.0), (99.0, 99.0)),  # corner to corner through the whole field
+    "maze": ((0.5, 0.5), (11.5, 11.5)),  # corner cell to corner cell
+    "narrow_passage": ((1.0, 1.0), (19.0, 1.0)),  # through the 0.3-wide gap
+}
+
+#: Entry-point group through which other packages (e.g. the grid planners) add planners to
+#: :data:`polyplan.PLANNERS`: loading the entry point imports the module that registers them.
+PLUGIN_GROUP = "polyplan.planners"
+
+_MAP_SUFFIXES = {".geojson": "geojson", ".json": "geojson", ".wkt": "wkt"}
+
+
+class UsageError(Exception):
+    """Bad command-line input: reported in one line, exit status 2."""
+
+
+class _Parser(argparse.ArgumentParser):
+    # argparse prints the usage and exits on its own; the CLI promises a single line.
+    def error(self, message: str) -> None:  # type: ignore[override]
+        raise UsageError(message)
+
+
+def _point(text: str) -> tuple[float, float]:
+    parts = text.split(",")
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        x, y = (float(p) for p in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a point X,Y such as 2.5,3, got {text!r}"
+        ) from None
+    if not (math.isfinite(x) and math.isfinite(y)):
+        raise argparse.ArgumentTypeError(f"point {text!r} has a non-finite coordinate")
+    return x, y
+
+
+def _build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog=PROG, description="Path planning on polygon maps.")
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    demo = sub.add_parser("demo", help="run every planner on one map and draw the paths",
+                          description="Run every registered planner on one query of a map, "
+                                      "print a table and write a figure.")
+    demo.add_argument("--out", default="demo_out", metavar="DIR",
+                      help="directory for the figure (default: demo_out)")
+    demo.add_argument("--map", default="office", dest="map_name", metavar="MAP",
+                      help="shipped map name or .geojson/.json/.wkt file (default: office)")
+
+    plan = sub.add_parser("plan", help="plan one path",
+                          description="Plan one path on a map. Write negative coordinates "
+                                      "as --start=-1,2.")
+    plan.add_argument("map_name", metavar="MAP",
+                      help="shipped map name (see 'polyplan maps') or .geojson/.json/.wkt file")
+    plan.add_argument("--start", type=_point, required=True, metavar="X,Y")
+    plan.add_argument("--goal", type=_point, required=True, metavar="X,Y")
+    plan.add_argument("--planner", default="visibility_graph", metavar="NAME",
+                      help="registered planner (default: visibility_graph)")
+    plan.add_argument("--radius", type=float, default=0.0, metavar="R",
+                      help="robot radius: plan on the map inflated by R (default: 0)")
+    plan.add_argument("--plot", type=Path, metavar="FILE", help="write a PNG of the path")
+    plan.add_argument("--json", action="store_true", help="print the result as JSON")
+
+    sub.add_parser("maps", help="list the shipped maps",
+                   description="List the maps shipped with polyplan.")
+    return parser
+
+
+# -- maps and planners ------------------------------------------------------------------
+
+
+def _load_plugins() -> None:
+    for ep in entry_points(group=PLUGIN_GROUP):
+        try:
+            ep.load()
+        except ImportError as exc:
+            # A broken plug-in must not take the built-in planners down with it.
+            print(f"{PROG}: warning: cannot load planners from {ep.value!r}: {exc}",
+                  file=sys.stderr)
+
+
+def _shipped_names() -> list[str]:
+    return sorted(datasets.names())
+
+
+def _looks_like_file(name: str) -> bool:
+    path = Path(name)
+    return path.suffix.lower() in _MAP_SUFFIXES or path.name != name or path.is_file()
+
+
+def _read_map_file(arg: str) -> PolygonMap:
+    path = Path(arg)
+    kind = _MAP_SUFFIXES.get(path.suffix.lower())
+    if kind is None:
+        raise UsageError(
+            f"cannot tell the format of map file {arg!r}; name it .geojson, .json or .wkt"
+        )
+    # A Path (not a str) tells the readers that this is a file, never inline text.
+    if kind == "wkt":
+        return PolygonMap.from_wkt(path)
+    return PolygonMap.from_geojson(path)
+
+
+def _load_map(name: str) -> PolygonMap:
+    """A shipped map by name, or a map file by path."""
+    if _looks_like_file(name):
+        return _read_map_file(name)
+    shipped = _shipped_names()
+    if name not in shipped:
+        raise UsageError(
+            f"unknown map {name!r}; choose one of {shipped} or give a .geojson/.json/.wkt file"
+        )
+    return datasets.load(name)
+
+
+def _planner_class(name: str) -> type:
+    if name not in PLANNERS:
+        raise UsageError(f"unknown planner {name!r}; choose one of {sorted(PLANNERS)}")
+    return PLANNERS[name]
+
+
+def _demo_query(pmap: PolygonMap, shipped: str | None) -> tuple[np.ndarray, np.ndarray]:
+    """The hand-picked query of a shipped map, or else two free points near opposite corners
+    of the largest free component.
+
+    Corners give a path across the whole map; one component guarantees that it exists.
+    """
+    if shipped in DEMO_QUERIES:
+        ends = np.asarray(DEMO_QUERIES[shipped], dtype=float)
+        # Should a map be redrawn under its points, a chosen query beats an error.
+        if pmap.contains(ends).all():
+            return ends[0], ends[1]
+    comp = max(pmap.components, key=lambda c: c.area)
+    pts = pmap.sample_free(4000, seed=0)
+    pts = pts[shapely.contains_xy(comp, pts[:, 0], pts[:, 1])]
+    xmin, ymin, xmax, ymax = pmap.bounds
+    inset = 0.05 * np.array([xmax - xmin, ymax - ymin])
+    low = np.array([xmin, ymin]) + inset
+    high = np.array([xmax, ymax]) - inset
+    # Round numbers read better in the table; they are kept only if they stay in the component.
+    step = 10.0 ** math.floor(math.log10(max(inset.max(), 1e-300)) - 1)
+    ends = []
+    for corner in (low, high):
+        p = pts[np.argmin(np.hypot(*(pts - corner).T))]
+        q = np.round(p / step) * step
+        ends.append(q if shapely.intersects_xy(comp, q[0], q[1]) else p)
+    return ends[0], ends[1]
+
+
+# -- output -----------------------------------------------------------------------------
+
+
+def _fmt_point(p: Sequence[float]) -> str:
+    return f"({p[0]:g}, {p[1]:g})"
+
+
+def _fmt_length(res: PlanResult) -> str:
+    return f"{res.length:.4f}" if math.isfinite(res.length) else "-"
+
+
+def _table(header: Sequence[str], rows: list[Sequence[str]]) -> str:
+    """Fixed-width table: first column left-aligned, the numbers right-aligned."""
+    widths = [max(len(str(r[i])) for r in [header, *rows]) for i in range(len(header))]
+
+    def line(cells: Sequence[str]) -> str:
+        out = [f"{cells[0]:<{widths[0]}}", f"{cells[1]:<{widths[1]}}"]
+        out += [f"{c:>{w}}" for c, w in zip(cells[2:], widths[2:], strict=True)]
+        return "  ".join(out).rstrip()
+
+    rule = "  ".join("-" * w for w in widths)
+    return "\n".join([line(header), rule, *(line(r) for r in rows)])
+
+
+def _jsonable(value: Any) -> Any:
+    """Plain JSON values: numpy scalars unwrapped, non-finite floats as null (JSON has none)."""
+    if isinstance(value, dict):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, list | tuple | np.ndarray):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if value is None or isinstance(value, bool | int | float | str):
+        return value
+    return str(value)
+
+
+def _save_figure(pmap: PolygonMap, results: Sequence[PlanResult], roadmap: Any,
+                 path: Path, title: str) -> None:
+    # A bare Figure on the Agg canvas: no pyplot, so no global figure state and no GUI
+    # backend, whatever the caller's matplotlib set-up is.
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from .plotting import _default_figsize, plot
+
+    if path.suffix.lower() != ".png":
+        raise UsageError(f"plot file {str(path)!r} must end in .png")
+    fig = Figure(figsize=_default_figsize(pmap), layout="tight")
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    plot(pmap, *results, roadmap=roadmap, ax=ax, title=title)
+    try:
+        fig.savefig(path, dpi=120, bbox_inches="tight", pad_inches=0.15)
+    except OSError as exc:
+        raise UsageError(f"cannot write plot {str(path)!r}: {exc.strerror or exc}") from None
+
+
+# -- commands ---------------------------------------------------------------------------
+
+
+def _run(cls: type, pmap: PolygonMap, start: Any,
+         goal: Any) -> tuple[Any, PlanResult, float, float]:
+    """Build a planner and answer one query: (planner, result, build ms, query ms)."""
+    t0 = time.perf_counter()
+    planner = cls(pmap)
+    t1 = time.perf_counter()
+    res = planner.query(start, goal)
+    t2 = time.perf_counter()
+    return planner, res, (t1 - t0) * 1e3, (t2 - t1) * 1e3
+
+
+def _warm_up(classes: Any) -> None:
+    """Build and query every planner once on a tiny map, so that the timed runs measure the
+    planners rather than the one-off loading of their compiled kernels."""
+    tiny = PolygonMap([(0, 0), (4, 0), (4, 4), (0, 4)], [[(1, 1), (3, 1), (3, 3), (1, 3)]])
+    for cls in classes:
+        try:
+            cls(tiny).query((0.5, 0.5), (3.5, 3.5))
+        except PolyplanError:
+            pass  # the timed run reports the planner's error in its row
+
+
+def _cmd_demo(args: argparse.Namespace) -> int:
+    pmap = _load_map(args.map_name)
+    start, goal = _demo_query(pmap, None if _looks_like_file(args.map_name) else args.map_name)
+    start = pmap.check_point(start, "start")
+    goal = pmap.check_point(goal, "goal")
+    # The file name follows the argument, so a script knows where the figure lands.
+    label = Path(args.map_name).stem if _looks_like_file(args.map_name) else args.map_name
+    out_dir = Path(args.out)
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"cannot create {str(out_dir)!r}: {exc.strerror or exc}") from None
+
+    print(f"map {pmap.name or label}: {len(pmap.obstacles)} obstacles, "
+          f"{len(pmap.vertices)} vertices; start {_fmt_point(start)} -> goal {_fmt_point(goal)}")
+    _warm_up(PLANNERS.values())
+    rows, results, roadmap, failed = [], [], None, False
+    for name, cls in PLANNERS.items():
+        try:
+            planner, res, build_ms, query_ms = _run(cls, pmap, start, goal)
+        except PolyplanError as exc:
+            # One planner that cannot handle this map should not hide the others' rows.
+            print(f"{PROG}: warning: planner {name}: {exc}", file=sys.stderr)
+            rows.append([name, "error", "-", "-", "-", "-"])
+            failed = True
+            continue
+        results.append(res)
+        failed |= not res.ok
+        if name == "visibility_graph":
+            roadmap = getattr(planner, "graph", None)
+        rows.append([name, str(res.status), _fmt_length(res), str(res.stats.expansions),
+                     f"{query_ms:.2f}", f"{build_ms:.2f}"])
+    print(_table(["planner", "status", "length", "expansions", "query ms", "build ms"], rows))
+
+    figure = out_dir / f"demo_{label}.png"
+    n = len(results)
+    _save_figure(pmap, results, roadmap, figure,
+                 f"{pmap.name or label}: {n} planner{'' if n == 1 else 's'}")
+    print(f"figure: {figure}")
+    return 1 if failed else 0
+
+
+def _cmd_plan(args: argparse.Namespace) -> int:
+    cls = _planner_class(args.planner)
+    world = _load_map(args.map_name)
+    pmap = world.inflate(args.radius) if args.radius else world
+    # Checked before the build, so a mistyped point costs nothing.
+    start = pmap.check_point(args.start, "start")
+    goal = pmap.check_point(args.goal, "goal")
+    planner, res, build_ms, query_ms = _run(cls, pmap, start, goal)
+    if args.plot is not None:
+        # The real obstacles, not the inflated ones, show the clearance the radius buys.
+        title = world.name or Path(args.map_name).stem
+        if args.radius:
+            title += f", robot radius {args.radius:g}"
+        _save_figure(world, [res], getattr(planner, "graph", None), args.plot, title)
+
+    if args.json:
+        out = {
+            "planner": res.planner,
+            "map": pmap.name or args.map_name,
+            "start": start.tolist(),
+            "goal": goal.tolist(),
+            "radius": args.radius,
+            "status": str(res.status),
+            "length": res.length,
+            "path": res.path.tolist(),
+            "stats": res.stats.as_dict(),
+            "build_stats": planner.build_stats.as_dict(),
+        }
+        print(json.dumps(_jsonable(out)))
+    else:
+        print(f"planner  {res.planner}")
+        print(f"status   {res.status}")
+        if res.ok:
+            print(f"length   {res.length:.6f}")
+            print(f"points   {len(res.path)}")
+        print(f"time     {query_ms:.2f} ms query, {build_ms:.2f} ms build")
+        if args.plot is not None:
+            print(f"figure   {args.plot}")
+    return 0 if res.ok else 1
+
+
+def _cmd_maps(args: argparse.Namespace) -> int:
+    names = _shipped_names()
+    if not names:
+        print(f"{PROG}: warning: no shipped maps found", file=sys.stderr)
+    describe = getattr(datasets, "describe", None)
+    width = max((len(n) for n in names), default=0)
+    for name in names:
+        text = describe(name) if describe is not None else ""
+        # A description may run over several lines; the listing keeps the first.
+        first = str(text).strip().splitlines()[0] if str(text).strip() else ""
+        print(f"{name:<{width}}  {first}".rstrip())
+    return 0
+
+
+_COMMANDS = {"demo": _cmd_demo, "plan": _cmd_plan, "maps": _cmd_maps}
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the ``polyplan`` command line.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        Arguments without the program name; defaults to ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        Exit status: 0 on success, 1 when a query found no path, 2 for bad input.
+    """
+    parser = _build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except UsageError as exc:
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return 2
+    except SystemExit as exc:  # --help and --version end here
+        return int(exc.code or 0)
+    _load_plugins()
+    try:
+        return _COMMANDS[args.command](args)
+    except BrokenPipeError:
+        # The reader went away (`polyplan demo | head`): stop quietly, and keep the
+        # interpreter's final flush from failing on the closed pipe too.
+        try:
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        except (OSError, ValueError):
+            pass
+        return 141
+    except (UsageError, PolyplanError, OSError) as exc:
+        message = " ".join(str(exc).split())
+        print(f"{PROG}: error: {message}", file=sys.stderr)
+        return 2

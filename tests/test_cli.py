@@ -1,0 +1,334 @@
+"""The ``polyplan`` command line, run in-process through ``main`` and once as ``python -m``."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from shapely.geometry import MultiPolygon, box
+
+import polyplan
+from polyplan import PlanResult, SearchStats, Status
+from polyplan.cli import main
+
+START, GOAL = (1.0, 1.0), (99.0, 99.0)
+
+
+@pytest.fixture(scope="module")
+def world():
+    return polyplan.random_world(8, seed=1)
+
+
+@pytest.fixture
+def map_file(tmp_path, world):
+    path = tmp_path / "world.geojson"
+    path.write_text(json.dumps(world.to_geojson()))
+    return path
+
+
+@pytest.fixture
+def split_file(tmp_path):
+    """A map of two free components: no path from one to the other."""
+    pmap = polyplan.PolygonMap.from_free_space(MultiPolygon([box(0, 0, 4, 4), box(6, 0, 10, 4)]))
+    path = tmp_path / "split.wkt"
+    path.write_text(pmap.free_space.wkt)
+    return path
+
+
+def _shipped(name: str) -> None:
+    names = getattr(polyplan.datasets, "names", None)
+    if names is None or name not in names():
+        pytest.skip(f"shipped map {name!r} not available")
+
+
+def _table_rows(out: str) -> list[list[str]]:
+    lines = out.splitlines()
+    head = next(i for i, line in enumerate(lines) if line.startswith("planner "))
+    assert set(lines[head + 1]) <= {"-", " "}
+    rows = []
+    for line in lines[head + 2:]:
+        if line.startswith("figure: "):
+            break
+        rows.append(line.split())
+    return rows
+
+
+# -- demo -------------------------------------------------------------------------------
+
+
+def _check_demo(capsys, tmp_path, args, png_name):
+    rc = main(["demo", "--out", str(tmp_path / "out"), *args])
+    out, err = capsys.readouterr()
+    assert rc == 0, err
+    rows = _table_rows(out)
+    assert [r[0] for r in rows] == list(polyplan.PLANNERS)
+    assert all(r[1] == "solved" for r in rows)
+    png = tmp_path / "out" / png_name
+    assert png.is_file() and png.stat().st_size > 20_000
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert out.rstrip().endswith(f"figure: {png}")
+    header = out.splitlines()[[r.startswith("planner ") for r in out.splitlines()].index(True)]
+    assert header.split() == ["planner", "status", "length", "expansions", "query", "ms",
+                              "build", "ms"]
+    return rows
+
+
+def test_demo_on_office(capsys, tmp_path):
+    _shipped("office")
+    rows = _check_demo(capsys, tmp_path, [], "demo_office.png")
+    lengths = {r[0]: float(r[2]) for r in rows}
+    assert lengths["visibility_graph"] > math.dist((2, 2), (27, 17))
+
+
+def test_demo_on_a_map_file(capsys, tmp_path, map_file):
+    _check_demo(capsys, tmp_path, ["--map", str(map_file)], "demo_world.png")
+
+
+def test_demo_table_is_aligned(capsys, tmp_path, map_file):
+    main(["demo", "--out", str(tmp_path), "--map", str(map_file)])
+    lines = capsys.readouterr().out.splitlines()
+    head = next(i for i, line in enumerate(lines) if line.startswith("planner "))
+    table = lines[head:head + 2 + len(polyplan.PLANNERS)]
+    # Right-aligned number columns: every row ends where the rule does.
+    assert len({len(line) for line in table}) == 1
+
+
+class _Detour:
+    """A stand-in for a planner registered later: it goes via one waypoint."""
+
+    name = "detour_for_tests"
+    optimal = False
+    any_angle = True
+    incremental = False
+
+    def __init__(self, pmap):
+        self.vg = polyplan.VisibilityGraph(pmap)
+        self.build_stats = self.vg.build_stats
+
+    def query(self, start, goal, *, max_expansions=None):
+        mid = self.vg.pmap.sample_free(1, seed=0)[0]
+        a, b = self.vg.query(start, mid), self.vg.query(mid, goal)
+        return PlanResult.solved(np.vstack([a.path, b.path[1:]]), self.name, a.stats)
+
+
+class _Stuck:
+    name = "stuck_for_tests"
+    optimal = False
+    any_angle = False
+    incremental = False
+
+    def __init__(self, pmap):
+        self.build_stats = polyplan.BuildStats()
+
+    def query(self, start, goal, *, max_expansions=None):
+        return PlanResult.failed(Status.BUDGET_EXHAUSTED, self.name, SearchStats(7))
+
+
+def test_demo_shows_every_registered_planner(capsys, tmp_path, map_file, monkeypatch):
+    monkeypatch.setitem(polyplan.PLANNERS, _Detour.name, _Detour)
+    monkeypatch.setitem(polyplan.PLANNERS, _Stuck.name, _Stuck)
+    rc = main(["demo", "--out", str(tmp_path), "--map", str(map_file)])
+    out, _ = capsys.readouterr()
+    assert rc == 1  # one planner found no path
+    rows = {r[0]: r for r in _table_rows(out)}
+    assert list(rows) == list(polyplan.PLANNERS)
+    assert rows[_Detour.name][1] == "solved"
+    assert float(rows[_Detour.name][2]) >= float(rows["visibility_graph"][2])
+    assert rows[_Stuck.name][1:4] == ["budget_exhausted", "-", "7"]
+    assert (tmp_path / "demo_world.png").stat().st_size > 20_000
+
+
+# -- plan -------------------------------------------------------------------------------
+
+
+def test_plan_json(capsys, map_file, world):
+    rc = main(["plan", str(map_file), "--start", "1,1", "--goal", "99,99", "--json"])
+    out, err = capsys.readouterr()
+    assert rc == 0 and err == ""
+    data = json.loads(out)
+    assert data["planner"] == "visibility_graph"
+    assert data["status"] == "solved"
+    path = np.array(data["path"])
+    assert path.shape[1] == 2 and len(path) >= 2
+    np.testing.assert_array_equal(path[0], START)
+    np.testing.assert_array_equal(path[-1], GOAL)
+    assert data["length"] == pytest.approx(polyplan.path_length(path), rel=1e-12)
+    expected = polyplan.VisibilityGraph(world).query(START, GOAL).length
+    assert data["length"] == pytest.approx(expected, rel=1e-12)
+    assert data["stats"]["expansions"] >= 0
+
+
+def test_plan_summary(capsys, map_file):
+    rc = main(["plan", str(map_file), "--start", "1,1", "--goal", "99,99",
+               "--planner", "visibility_graph"])
+    out, _ = capsys.readouterr()
+    assert rc == 0
+    fields = dict(line.split(None, 1) for line in out.splitlines())
+    assert fields["status"] == "solved"
+    assert int(fields["points"]) >= 2
+    assert float(fields["length"]) > math.dist(START, GOAL) - 1e-9
+    assert "ms query" in fields["time"]
+
+
+def test_plan_radius_and_plot(capsys, map_file, tmp_path):
+    png = tmp_path / "path.png"
+    main(["plan", str(map_file), "--start", "1,1", "--goal", "99,99", "--json"])
+    plain = json.loads(capsys.readouterr().out)["length"]
+    rc = main(["plan", str(map_file), "--start", "2,2", "--goal", "98,98", "--radius", "0.5",
+               "--plot", str(png), "--json"])
+    data = json.loads(capsys.readouterr().out)
+    assert rc == 0 and data["status"] == "solved"
+    assert data["length"] >= plain - 2 * math.dist((1, 1), (2, 2))
+    assert png.stat().st_size > 20_000
+
+
+def test_plan_shipped_map(capsys):
+    _shipped("office")
+    rc = main(["plan", "office", "--start", "2,2", "--goal", "27,17", "--json"])
+    data = json.loads(capsys.readouterr().out)
+    assert rc == 0 and data["path"][0] == [2.0, 2.0] and data["path"][-1] == [27.0, 17.0]
+
+
+def test_plan_no_path_exits_1(capsys, split_file):
+    rc = main(["plan", str(split_file), "--start", "1,1", "--goal", "9,1"])
+    out, err = capsys.readouterr()
+    assert rc == 1
+    assert "no_path" in out and err == ""
+    rc = main(["plan", str(split_file), "--start", "1,1", "--goal", "9,1", "--json"])
+    data = json.loads(capsys.readouterr().out)
+    assert rc == 1
+    assert data["status"] == "no_path" and data["length"] is None and data["path"] == []
+
+
+# -- maps -------------------------------------------------------------------------------
+
+
+def test_maps_lists_shipped_maps(capsys):
+    _shipped("office")
+    assert main(["maps"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert [line.split()[0] for line in lines] == polyplan.datasets.names()
+    assert all(len(line.split()) > 1 for line in lines)
+
+
+# -- bad input --------------------------------------------------------------------------
+
+
+def _bad_inputs(tmp_path, map_file, world):
+    inside = world.obstacles[0].representative_point()
+    (tmp_path / "dir.geojson").mkdir()
+    (tmp_path / "binary.wkt").write_bytes(b"\xff\xfe\x00")
+    (tmp_path / "broken.json").write_text('{"type": "Polygon", ')
+    (tmp_path / "bowtie.geojson").write_text(json.dumps(
+        {"type": "Polygon", "coordinates": [[[0, 0], [4, 4], [4, 0], [0, 4], [0, 0]]]}))
+    (tmp_path / "list.geojson").write_text("[1, 2]")
+    (tmp_path / "features.geojson").write_text('{"type": "FeatureCollection", "features": [1]}')
+    (tmp_path / "point.wkt").write_text("POINT (1 1)")
+    (tmp_path / "map.txt").write_text("POLYGON ((0 0, 1 0, 1 1, 0 0))")
+    m = str(map_file)
+    ok = ["--start", "1,1", "--goal", "99,99"]
+    return {
+        "no command": [],
+        "unknown command": ["fly"],
+        "unknown map": ["plan", "no_such_map", *ok],
+        "unknown planner": ["plan", m, *ok, "--planner", "teleport"],
+        "semicolon point": ["plan", m, "--start", "1;1", "--goal", "99,99"],
+        "three coordinates": ["plan", m, "--start", "1,1,1", "--goal", "99,99"],
+        "words as point": ["plan", m, "--start", "a,b", "--goal", "99,99"],
+        "infinite point": ["plan", m, "--start", "inf,1", "--goal", "99,99"],
+        "missing goal": ["plan", m, "--start", "1,1"],
+        "start in obstacle": ["plan", m, "--start", f"{inside.x},{inside.y}", "--goal", "99,99"],
+        "goal outside": ["plan", m, "--start", "1,1", "--goal", "150,50"],
+        "negative radius": ["plan", m, *ok, "--radius", "-1"],
+        "huge radius": ["plan", m, *ok, "--radius", "1000"],
+        "radius not a number": ["plan", m, *ok, "--radius", "wide"],
+        "missing file": ["plan", str(tmp_path / "nope.geojson"), *ok],
+        "directory": ["plan", str(tmp_path / "dir.geojson"), *ok],
+        "binary file": ["plan", str(tmp_path / "binary.wkt"), *ok],
+        "broken json": ["plan", str(tmp_path / "broken.json"), *ok],
+        "self-intersecting": ["plan", str(tmp_path / "bowtie.geojson"), "--start", "1,0.5",
+                              "--goal", "3,0.5"],
+        "json list": ["plan", str(tmp_path / "list.geojson"), *ok],
+        "bad feature": ["plan", str(tmp_path / "features.geojson"), *ok],
+        "wkt point": ["plan", str(tmp_path / "point.wkt"), *ok],
+        "unknown suffix": ["plan", str(tmp_path / "map.txt"), *ok],
+        "plot not png": ["plan", m, *ok, "--plot", str(tmp_path / "p.svg")],
+        "plot in missing dir": ["plan", m, *ok, "--plot", str(tmp_path / "no" / "p.png")],
+        "demo unknown map": ["demo", "--map", "no_such_map", "--out", str(tmp_path)],
+        "demo missing file": ["demo", "--map", str(tmp_path / "nope.wkt"), "--out",
+                              str(tmp_path)],
+        "demo out is a file": ["demo", "--map", m, "--out", m],
+    }
+
+
+BAD_CASES = [
+    "no command", "unknown command", "unknown map", "unknown planner", "semicolon point",
+    "three coordinates", "words as point", "infinite point", "missing goal",
+    "start in obstacle", "goal outside", "negative radius", "huge radius",
+    "radius not a number", "missing file", "directory", "binary file", "broken json",
+    "self-intersecting", "json list", "bad feature", "wkt point", "unknown suffix",
+    "plot not png", "plot in missing dir", "demo unknown map", "demo missing file",
+    "demo out is a file",
+]
+
+
+@pytest.mark.parametrize("case", BAD_CASES)
+def test_bad_input_exits_2_with_one_line(case, capsys, tmp_path, map_file, world):
+    argv = _bad_inputs(tmp_path, map_file, world)[case]
+    rc = main(argv)
+    out, err = capsys.readouterr()
+    assert rc == 2
+    assert out == ""
+    assert err.endswith("\n") and err.count("\n") == 1, err
+    assert err.startswith("polyplan: error: ")
+    assert "Traceback" not in err
+
+
+def test_bad_input_cases_are_all_listed(tmp_path, map_file, world):
+    assert sorted(_bad_inputs(tmp_path, map_file, world)) == sorted(BAD_CASES)
+
+
+def test_error_messages_name_the_problem(capsys, map_file, world):
+    inside = world.obstacles[0].representative_point()
+    main(["plan", str(map_file), "--start", f"{inside.x},{inside.y}", "--goal", "99,99"])
+    assert "inside obstacle 0" in capsys.readouterr().err
+    main(["plan", str(map_file), "--start", "1,1", "--goal", "99,99", "--planner", "teleport"])
+    assert "visibility_graph" in capsys.readouterr().err
+
+
+def test_help_and_version(capsys):
+    assert main(["--help"]) == 0
+    assert "demo" in capsys.readouterr().out
+    assert main(["--version"]) == 0
+    assert polyplan.__version__ in capsys.readouterr().out
+
+
+# -- as a program -----------------------------------------------------------------------
+
+
+def test_python_m_polyplan_plan_json(map_file, tmp_path):
+    proc = subprocess.run(
+        [sys.executable, "-m", "polyplan", "plan", str(map_file), "--start", "1,1", "--goal",
+         "99,99", "--json"],
+        capture_output=True, text=True, cwd=tmp_path, timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    data = json.loads(proc.stdout)
+    assert data["status"] == "solved"
+    assert data["path"][0] == list(START) and data["path"][-1] == list(GOAL)
+
+
+def test_python_m_polyplan_bad_input(tmp_path):
+    proc = subprocess.run(
+        [sys.executable, "-m", "polyplan", "plan", str(tmp_path / "nope.geojson"), "--start",
+         "1,1", "--goal", "2,2"],
+        capture_output=True, text=True, cwd=tmp_path, timeout=300,
+    )
+    assert proc.returncode == 2
+    assert proc.stdout == ""
+    assert proc.stderr.startswith("polyplan: error: cannot read map file")
+    assert proc.stderr.count("\n") == 1
