@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 import shapely
 from shapely.geometry import MultiPolygon, Polygon, box, mapping, shape
+from shapely.geometry.base import BaseGeometry
 
 from .errors import InvalidMapError, InvalidQueryError
 
@@ -60,10 +61,11 @@ def _as_ring(coords: Any, what: str) -> np.ndarray:
     if len(pts) > 1:
         keep[1:] = np.any(pts[1:] != pts[:-1], axis=1)
     pts = pts[keep]
-    if len(np.unique(pts, axis=0)) < 3:
+    distinct = len(np.unique(pts, axis=0))
+    if distinct < 3:
         raise InvalidMapError(
-            f"{what} has fewer than 3 distinct vertices ({len(pts)} given after removing "
-            "repeats); a ring needs at least 3"
+            f"{what} has fewer than 3 distinct vertices ({distinct} given); a ring needs at "
+            "least 3"
         )
     return pts
 
@@ -142,12 +144,22 @@ class PolygonMap:
         validate: bool = True,
     ) -> None:
         holes: list[Any] = []
+        if isinstance(boundary, BaseGeometry) and not isinstance(boundary, Polygon):
+            raise InvalidMapError(
+                f"boundary must be one Polygon or a ring of (x, y) pairs, got a "
+                f"{boundary.geom_type}; for several free regions use "
+                "PolygonMap.from_free_space"
+            )
+        if obstacles is None:
+            obstacles = ()
+        elif isinstance(obstacles, BaseGeometry):
+            obstacles = _polygons_of(obstacles)
         if isinstance(boundary, Polygon):
             if boundary.is_empty:
                 raise InvalidMapError("boundary is empty; give at least 3 (x, y) vertices")
             holes = [np.asarray(r.coords) for r in boundary.interiors]
             boundary = np.asarray(boundary.exterior.coords)
-        if boundary is None or len(boundary) == 0:
+        if boundary is None or np.size(boundary) == 0:
             raise InvalidMapError("boundary is empty; give at least 3 (x, y) vertices")
         outer = Polygon(_as_ring(boundary, "boundary"))
         if validate:
@@ -347,8 +359,8 @@ class PolygonMap:
         (0.0, 0.0, 4.0, 4.0)
         """
         text, label = str(source), ""
-        looks_like_wkt = text.lstrip()[:12].upper().startswith(("POLYGON", "MULTIPOLYGON"))
-        if isinstance(source, Path) or not looks_like_wkt:
+        # WKT always holds a parenthesis or the word EMPTY; a path that holds neither is read.
+        if isinstance(source, Path) or ("(" not in text and "EMPTY" not in text.upper()):
             text, label = _read_text(Path(text)), Path(text).stem
         try:
             geom = shapely.from_wkt(text.strip())
@@ -377,6 +389,9 @@ class PolygonMap:
 
     def __setattr__(self, key: str, value: Any) -> None:
         raise AttributeError(f"PolygonMap is immutable; cannot set {key!r}")
+
+    def __delattr__(self, key: str) -> None:
+        raise AttributeError(f"PolygonMap is immutable; cannot delete {key!r}")
 
     def __repr__(self) -> str:
         label = f"{self.name!r}, " if self.name else ""
@@ -487,7 +502,8 @@ class PolygonMap:
     # -- vectorised queries ---------------------------------------------------------------
 
     def contains(self, points: Any) -> np.ndarray:
-        """Which points lie in the closed free space (boundary included).
+        """Which points lie in the closed free space (boundary included, to the map's
+        ``tolerance``).
 
         Parameters
         ----------
@@ -498,7 +514,13 @@ class PolygonMap:
         ndarray of bool, shape (N,)
         """
         pts = _points(points, "points")
-        return shapely.intersects_xy(self._free, pts[:, 0], pts[:, 1])
+        inside = shapely.intersects_xy(self._free, pts[:, 0], pts[:, 1])
+        if not inside.all():
+            # A point an ulp outside an edge (an interpolated edge point, a translated map) is
+            # on the edge for every predicate of the toolkit, so it is in free space here too.
+            out = ~inside
+            inside[out] = shapely.dwithin(self._free, shapely.points(pts[out]), self.tolerance)
+        return inside
 
     def segments_free(self, a: Any, b: Any) -> np.ndarray:
         """Which segments ``a[i] -> b[i]`` stay in the closed free space.
@@ -591,7 +613,7 @@ class PolygonMap:
         where = self.describe_point(p)
         if where != "in free space":
             raise InvalidQueryError(
-                f"{role} ({p[0]:g}, {p[1]:g}) lies {where}; pick a point in free space"
+                f"{role} ({p[0]!r}, {p[1]!r}) lies {where}; pick a point in free space"
             )
         return p
 
@@ -617,20 +639,23 @@ class PolygonMap:
         --------
         >>> import polyplan
         >>> pmap = polyplan.PolygonMap([(0, 0), (10, 0), (10, 10), (0, 10)])
-        >>> round(pmap.inflate(1.0).free_space.area, 6)
-        64.0
+        >>> round(pmap.inflate(1.0).free_space.area, 2)
+        63.99
         """
-        if not isinstance(radius, int | float | np.number) or not math.isfinite(radius) \
-                or radius < 0:
+        if isinstance(radius, bool) or not isinstance(radius, int | float | np.number) \
+                or not math.isfinite(radius) or radius < 0:
             raise InvalidQueryError(
                 f"radius must be a finite number >= 0, got {radius!r}"
             )
         if radius == 0:
             return self
-        quad_segs = 8
-        # Buffer vertices lie on the arc and the chords cut inside it; growing the radius by
-        # 1/cos(half the chord angle) puts the chords on the arc's outside instead.
-        r = float(radius) / math.cos(math.pi / (4 * quad_segs))
+        # Buffer vertices lie on the arc and its chords cut inside it. Growing the radius by
+        # 1/cos(half the largest chord angle) puts the chords outside the true arc. GEOS fits
+        # a whole number of chords to each arc, so a chord can exceed the nominal angle
+        # pi/(2 quad_segs) a little; the 1.1 covers that. With 32 chords per quarter circle the
+        # straight walls move by only 0.04 % of the radius more than they should.
+        quad_segs = 32
+        r = float(radius) / math.cos(1.1 * math.pi / (4 * quad_segs))
         free = shapely.buffer(self._free, -r, quad_segs=quad_segs, join_style="round")
         if free.is_empty:
             raise InvalidQueryError(

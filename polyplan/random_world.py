@@ -64,7 +64,8 @@ def random_world(
     size : float, default 100.0
         Side of the square world, in map units.
     coverage : float, default 0.25
-        Target fraction of the area covered by obstacles, in (0, 0.6].
+        Target fraction of the area covered by obstacles, in (0, 0.5]; approximate, and
+        lower for very few obstacles (they must fit side by side).
     kinds : sequence of str, default ("convex", "star")
         Obstacle shapes drawn in turn, from :data:`WORLD_KINDS`.
 
@@ -89,8 +90,8 @@ def random_world(
         raise InvalidQueryError(f"n_obstacles must be an integer >= 0, got {n_obstacles!r}")
     if not isinstance(size, int | float) or not math.isfinite(size) or size <= 0:
         raise InvalidQueryError(f"size must be a finite number > 0, got {size!r}")
-    if not isinstance(coverage, int | float) or not 0 < coverage <= 0.6:
-        raise InvalidQueryError(f"coverage must be in (0, 0.6], got {coverage!r}")
+    if not isinstance(coverage, int | float) or not 0 < coverage <= 0.5:
+        raise InvalidQueryError(f"coverage must be in (0, 0.5], got {coverage!r}")
     kinds = tuple(kinds)
     bad = [k for k in kinds if k not in WORLD_KINDS]
     if not kinds or bad:
@@ -100,19 +101,27 @@ def random_world(
     rng = np.random.default_rng(seed)
     placed: list[Polygon] = []
     if n_obstacles:
-        # A regular shape of circumradius r covers roughly 0.55 r^2 (stars less, hulls more).
-        r = math.sqrt(coverage * size * size / (n_obstacles * 1.6))
+        # A regular shape of circumradius r covers roughly 1.6 r^2 (stars less, hulls more).
+        # Few obstacles at a high coverage would not fit side by side, so r is capped.
+        r = min(math.sqrt(coverage * size * size / (n_obstacles * 1.6)),
+                size / (2.0 * math.sqrt(n_obstacles) + 2.0))
         margin = 0.02 * size
         inner = shapely.box(margin, margin, size - margin, size - margin)
         centres: list[tuple[float, float]] = []
-        attempts = 0
+        stuck = restarts = 0
         while len(placed) < n_obstacles:
-            attempts += 1
-            if attempts > 200 * n_obstacles + 1000:
-                raise InvalidQueryError(
-                    f"could not place {n_obstacles} obstacles at coverage {coverage}; "
-                    "lower n_obstacles or coverage"
-                )
+            if stuck > 1000:
+                # Random sequential placement can jam; start over from the current rng state.
+                restarts += 1
+                if restarts > 20:
+                    raise InvalidQueryError(
+                        f"could not place {n_obstacles} obstacles at coverage {coverage}; "
+                        "lower n_obstacles or coverage"
+                    )
+                placed.clear()
+                centres.clear()
+                stuck = 0
+            stuck += 1
             cx, cy = rng.uniform(0, size, 2)
             poly = _shape(kinds[len(placed) % len(kinds)], rng, cx, cy, r)
             if not poly.is_valid or not inner.contains(poly):
@@ -125,5 +134,6 @@ def random_world(
                 continue
             placed.append(poly)
             centres.append((cx, cy))
+            stuck = 0
     world = [(0.0, 0.0), (size, 0.0), (size, size), (0.0, size)]
     return PolygonMap(world, placed, name=f"random_world({n_obstacles}, seed={seed})")

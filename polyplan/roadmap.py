@@ -73,6 +73,11 @@ def make_roadmap(
     e = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
     g = nx.Graph()
     kinds = [kind] * len(pos) if kind is None or isinstance(kind, str) else list(kind)
+    bad = sorted({k for k in kinds if k is not None and k not in KINDS})
+    if bad or len(kinds) != len(pos):
+        raise ValueError(
+            f"kind must be one of {KINDS} (one value, or one per node), got {bad or kind!r}"
+        )
     for i, (x, y) in enumerate(pos.tolist()):
         data = {"pos": (x, y)}
         if kinds[i] is not None:
@@ -97,7 +102,7 @@ def check_roadmap(graph: nx.Graph, *, rtol: float = 1e-9) -> None:
     if graph.is_directed():
         raise ValueError("a roadmap must be an undirected networkx.Graph")
     n = graph.number_of_nodes()
-    if sorted(graph.nodes) != list(range(n)):
+    if set(graph.nodes) != set(range(n)):
         raise ValueError("roadmap node ids must be the integers 0..n-1")
     for u, data in graph.nodes(data=True):
         pos = data.get("pos")

@@ -207,7 +207,8 @@ class VisibilityGraph:
         """
         t0 = time.perf_counter()
         if max_expansions is not None and (
-            not isinstance(max_expansions, int | np.integer) or max_expansions < 1
+            isinstance(max_expansions, bool)
+            or not isinstance(max_expansions, int | np.integer) or max_expansions < 1
         ):
             raise InvalidQueryError(
                 f"max_expansions must be a positive integer or None, got {max_expansions!r}"
