@@ -15,14 +15,20 @@ from polyplan import datasets
 
 SHIPPED = ["cluttered", "large", "maze", "narrow_passage", "office"]
 
-# The generator lives in the checkout's datasets/ folder, next to the package; an installed
-# wheel has the maps but not necessarily the folder.
-REPO_DATASETS = Path(polyplan.__file__).resolve().parents[1] / "datasets"
+# The generator lives in the checkout's datasets/ folder next to tests/ (the package that is
+# tested may be an installed wheel, which carries the maps but is not the checkout).
+REPO_DATASETS = Path(__file__).resolve().parents[1] / "datasets"
 SCRIPT = REPO_DATASETS / "make_maps.py"
 needs_checkout = pytest.mark.skipif(
     not SCRIPT.is_file(),
-    reason=f"{SCRIPT} not found: the datasets/ folder is not next to the installed package",
+    reason=f"{SCRIPT} not found: these tests are not run from a checkout",
 )
+
+
+@needs_checkout
+def test_installed_maps_are_the_checkout_maps():
+    for name in SHIPPED:
+        assert datasets.path(name).read_bytes() == (REPO_DATASETS / f"{name}.geojson").read_bytes()
 
 
 def obstacle_vertices(pmap: polyplan.PolygonMap) -> int:
