@@ -67,8 +67,8 @@ class OccupancyGrid:
             arr = arr.astype(bool)
         arr = np.ascontiguousarray(arr)
         arr.setflags(write=False)
-        if not isinstance(resolution, int | float | np.number) or not math.isfinite(resolution) \
-                or resolution <= 0:
+        if isinstance(resolution, bool) or not isinstance(resolution, int | float | np.number) \
+                or not math.isfinite(resolution) or resolution <= 0:
             raise InvalidMapError(f"resolution must be a finite number > 0, got {resolution!r}")
         try:
             ox, oy = (float(v) for v in origin)
@@ -129,6 +129,32 @@ class OccupancyGrid:
         """Fraction of blocked cells (1.0 for an empty grid)."""
         return float(self._blocked.mean()) if self._blocked.size else 1.0
 
+    # -- files ------------------------------------------------------------------------------
+
+    @classmethod
+    def from_movingai(cls, path: Any, *, passable: str = ".GS") -> OccupancyGrid:
+        """Read a Moving AI ``.map`` file (see :func:`gridbridge.formats.read_movingai`)."""
+        from .formats import read_movingai
+
+        return read_movingai(path, passable=passable)
+
+    @classmethod
+    def from_ros(cls, yaml_path: Any) -> OccupancyGrid:
+        """Read a ROS map_server YAML and its image (see :func:`gridbridge.formats.read_ros`)."""
+        from .formats import read_ros
+
+        return read_ros(yaml_path)
+
+    @classmethod
+    def from_image(cls, path: Any, *, resolution: float, threshold: float = 0.5,
+                   origin: tuple[float, float] = (0.0, 0.0),
+                   negate: bool = False) -> OccupancyGrid:
+        """Read an image, dark = blocked (see :func:`gridbridge.formats.read_image`)."""
+        from .formats import read_image
+
+        return read_image(path, resolution=resolution, threshold=threshold, origin=origin,
+                          negate=negate)
+
     # -- conversions ------------------------------------------------------------------------
 
     def world_to_cell(self, points: Any) -> np.ndarray:
@@ -138,8 +164,10 @@ class OccupancyGrid:
         """
         pts = np.asarray(points, dtype=float).reshape(-1, 2)
         ox, oy = self._origin
-        col = np.floor((pts[:, 0] - ox) / self._resolution)
-        row = np.floor((pts[:, 1] - oy) / self._resolution)
+        # The tiny nudge keeps a point on a grid line (0.3 / 0.1 = 2.9999999999999996) in
+        # the cell above/right of the line, as documented.
+        col = np.floor((pts[:, 0] - ox) / self._resolution + 1e-9)
+        row = np.floor((pts[:, 1] - oy) / self._resolution + 1e-9)
         big = np.iinfo(np.int64).max // 4
         return np.column_stack([np.clip(row, -big, big), np.clip(col, -big, big)]).astype(
             np.int64)
@@ -205,8 +233,10 @@ class OccupancyGrid:
         """The grid for a disk robot of the given radius.
 
         A free cell becomes blocked when its centre lies within ``radius`` of a blocked cell's
-        square (or of the outside of the grid). Computed with one Euclidean distance transform
-        on the grid padded by a blocked border, not by repeated cross-shaped dilation.
+        square (or of the outside of the grid): exactly the cells a disk robot's centre must
+        avoid. Computed as one dilation of the grid (padded by a blocked border) with the disk
+        of cell offsets whose squares lie within ``radius``, not by repeated cross-shaped
+        dilation (which grows a diamond).
 
         Parameters
         ----------
@@ -225,11 +255,14 @@ class OccupancyGrid:
             raise InvalidQueryError(f"radius must be a finite number >= 0, got {radius!r}")
         if radius == 0 or self._blocked.size == 0:
             return self
-        padded = np.pad(~self._blocked, 1, constant_values=False)
-        # Distance from each free centre to the nearest blocked centre, in cells; a blocked
-        # square's nearest point is half a cell closer than its centre along an axis.
-        dist = ndimage.distance_transform_edt(padded)[1:-1, 1:-1] - 0.5
-        return self.with_blocked(self._blocked | (dist * self._resolution <= radius))
+        k = int(math.floor(radius / self._resolution + 0.5))
+        off = np.arange(-k, k + 1)
+        # Distance from a cell centre to the square of the cell at offset (dr, dc).
+        gap = np.maximum(np.abs(off) - 0.5, 0.0) * self._resolution
+        disk = np.hypot(gap[:, None], gap[None, :]) <= radius
+        padded = np.pad(self._blocked, k, constant_values=True)
+        grown = ndimage.binary_dilation(padded, structure=disk)[k:-k or None, k:-k or None]
+        return self.with_blocked(self._blocked | grown)
 
     def free_components(self, *, connectivity: int = 8,
                         corner_cutting: bool = False) -> tuple[np.ndarray, int]:
@@ -244,15 +277,13 @@ class OccupancyGrid:
 
         Notes
         -----
-        Without corner cutting a diagonal step needs both orthogonal neighbours free, so the
-        8-connected components are exactly the 4-connected ones.
+        A diagonal step needs at least one orthogonal neighbour free (both, without corner
+        cutting), so under every rule the components are exactly the 4-connected ones.
         """
-        rule = MovementRule(connectivity=connectivity, corner_cutting=corner_cutting)
-        if rule.connectivity == 8 and rule.corner_cutting:
-            structure = np.ones((3, 3), bool)
-        else:
-            structure = ndimage.generate_binary_structure(2, 1)
-        labels, n = ndimage.label(~self._blocked, structure=structure)
+        MovementRule(connectivity=connectivity, corner_cutting=corner_cutting)  # validates
+        # Even with corner cutting a diagonal step needs one orthogonal neighbour free, which
+        # joins the two cells 4-connectedly, so every rule has the 4-connected components.
+        labels, n = ndimage.label(~self._blocked, structure=ndimage.generate_binary_structure(2, 1))
         return labels, int(n)
 
     def to_networkx(self, *, connectivity: int = 8, corner_cutting: bool = False) -> nx.Graph:
@@ -275,8 +306,9 @@ class OccupancyGrid:
             r0, r1 = max(0, -dr), rows - max(0, dr)
             c0, c1 = max(0, -dc), cols - max(0, dc)
             ok = free[r0:r1, c0:c1] & free[r0 + dr:r1 + dr, c0 + dc:c1 + dc]
-            if dr and dc and not rule.corner_cutting:
-                ok &= free[r0 + dr:r1 + dr, c0:c1] & free[r0:r1, c0 + dc:c1 + dc]
+            if dr and dc:
+                side_a, side_b = free[r0 + dr:r1 + dr, c0:c1], free[r0:r1, c0 + dc:c1 + dc]
+                ok &= (side_a | side_b) if rule.corner_cutting else (side_a & side_b)
             for r, c in zip(*np.nonzero(ok)):
                 g.add_edge((int(r + r0), int(c + c0)), (int(r + r0 + dr), int(c + c0 + dc)),
                            weight=cost * self._resolution)

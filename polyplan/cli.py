@@ -46,9 +46,11 @@ DEMO_QUERIES: dict[str, tuple[tuple[float, float], tuple[float, float]]] = {
     "narrow_passage": ((1.0, 1.0), (19.0, 1.0)),  # through the 0.3-wide gap
 }
 
-#: Entry-point group through which other packages (e.g. the grid planners) add planners to
-#: :data:`polyplan.PLANNERS`: loading the entry point imports the module that registers them.
-PLUGIN_GROUP = "polyplan.planners"
+#: Entry-point group through which other packages add rows to ``polyplan demo``: each entry
+#: point is a callable ``(pmap, start, goal) -> list of (label, PlanResult, build_ms,
+#: query_ms)``. gridbridge uses it to run its grid planners on a rasterised copy of the map,
+#: without polyplan ever importing gridbridge.
+DEMO_GROUP = "polyplan.demo"
 
 _MAP_SUFFIXES = {".geojson": "geojson", ".json": "geojson", ".wkt": "wkt"}
 
@@ -113,14 +115,16 @@ def _build_parser() -> argparse.ArgumentParser:
 # -- maps and planners ------------------------------------------------------------------
 
 
-def _load_plugins() -> None:
-    for ep in entry_points(group=PLUGIN_GROUP):
+def _demo_extensions() -> list[Any]:
+    found = []
+    for ep in entry_points(group=DEMO_GROUP):
         try:
-            ep.load()
+            found.append(ep.load())
         except ImportError as exc:
-            # A broken plug-in must not take the built-in planners down with it.
-            print(f"{PROG}: warning: cannot load planners from {ep.value!r}: {exc}",
+            # A broken extension must not take the built-in planners down with it.
+            print(f"{PROG}: warning: cannot load demo extension {ep.value!r}: {exc}",
                   file=sys.stderr)
+    return found
 
 
 def _shipped_names() -> list[str]:
@@ -231,7 +235,7 @@ def _jsonable(value: Any) -> Any:
 
 
 def _save_figure(pmap: PolygonMap, results: Sequence[PlanResult], roadmap: Any,
-                 path: Path, title: str) -> None:
+                 path: Path, title: str, labels: Sequence[str] | None = None) -> None:
     # A bare Figure on the Agg canvas: no pyplot, so no global figure state and no GUI
     # backend, whatever the caller's matplotlib set-up is.
     from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -244,7 +248,7 @@ def _save_figure(pmap: PolygonMap, results: Sequence[PlanResult], roadmap: Any,
     fig = Figure(figsize=_default_figsize(pmap), layout="tight")
     FigureCanvasAgg(fig)
     ax = fig.add_subplot()
-    plot(pmap, *results, roadmap=roadmap, ax=ax, title=title)
+    plot(pmap, *results, roadmap=roadmap, ax=ax, title=title, labels=labels)
     try:
         fig.savefig(path, dpi=120, bbox_inches="tight", pad_inches=0.15)
     except OSError as exc:
@@ -292,7 +296,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     print(f"map {pmap.name or label}: {len(pmap.obstacles)} obstacles, "
           f"{len(pmap.vertices)} vertices; start {_fmt_point(start)} -> goal {_fmt_point(goal)}")
     _warm_up(PLANNERS.values())
-    rows, results, roadmap, failed = [], [], None, False
+    rows, results, labels, roadmap, failed = [], [], [], None, False
     for name, cls in PLANNERS.items():
         try:
             planner, res, build_ms, query_ms = _run(cls, pmap, start, goal)
@@ -303,17 +307,25 @@ def _cmd_demo(args: argparse.Namespace) -> int:
             failed = True
             continue
         results.append(res)
+        labels.append(name)
         failed |= not res.ok
         if name == "visibility_graph":
             roadmap = getattr(planner, "graph", None)
         rows.append([name, str(res.status), _fmt_length(res), str(res.stats.expansions),
                      f"{query_ms:.2f}", f"{build_ms:.2f}"])
+    for extend in _demo_extensions():
+        for name, res, build_ms, query_ms in extend(pmap, start, goal):
+            results.append(res)
+            labels.append(name)
+            failed |= not res.ok
+            rows.append([name, str(res.status), _fmt_length(res), str(res.stats.expansions),
+                         f"{query_ms:.2f}", f"{build_ms:.2f}"])
     print(_table(["planner", "status", "length", "expansions", "query ms", "build ms"], rows))
 
     figure = out_dir / f"demo_{label}.png"
     n = len(results)
     _save_figure(pmap, results, roadmap, figure,
-                 f"{pmap.name or label}: {n} planner{'' if n == 1 else 's'}")
+                 f"{pmap.name or label}: {n} planner{'' if n == 1 else 's'}", labels)
     print(f"figure: {figure}")
     return 1 if failed else 0
 
@@ -397,7 +409,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     except SystemExit as exc:  # --help and --version end here
         return int(exc.code or 0)
-    _load_plugins()
     try:
         return _COMMANDS[args.command](args)
     except BrokenPipeError:

@@ -61,7 +61,11 @@ def _as_ring(coords: Any, what: str) -> np.ndarray:
     if len(pts) > 1:
         keep[1:] = np.any(pts[1:] != pts[:-1], axis=1)
     pts = pts[keep]
-    distinct = len(np.unique(pts, axis=0))
+    # Three pairwise different leading points settle it without sorting the whole ring.
+    head = pts[:3]
+    quick = len(pts) >= 3 and (head[0] != head[1]).any() and (head[1] != head[2]).any() \
+        and (head[0] != head[2]).any()
+    distinct = 3 if quick else len(np.unique(pts, axis=0))
     if distinct < 3:
         raise InvalidMapError(
             f"{what} has fewer than 3 distinct vertices ({distinct} given); a ring needs at "
@@ -186,9 +190,16 @@ class PolygonMap:
     # -- construction -------------------------------------------------------------------
 
     def _init_from(self, outer: Polygon, parts: list[Polygon], name: str) -> None:
-        blocked = shapely.union_all(parts) if parts else Polygon()
+        # Obstacles strictly inside the boundary that touch no other obstacle are holes as
+        # they are; only the rest go through the overlay operations, which would otherwise
+        # cost seconds on the ten thousand obstacles of a vectorised grid map.
+        alone = _separate_holes(outer, parts)
+        rest = [p for p, a in zip(parts, alone) if not a]
+        blocked = shapely.union_all(rest) if rest else Polygon()
         blocked = shapely.intersection(blocked, outer)
         free = shapely.difference(outer, blocked) if not blocked.is_empty else outer
+        if alone.any():
+            free = _add_holes(free, [p for p, a in zip(parts, alone) if a])
         xmin, ymin, xmax, ymax = outer.bounds
         extent = max(xmax - xmin, ymax - ymin)
         free = self._weld_pinches(free, extent)
@@ -663,6 +674,32 @@ class PolygonMap:
                 "use a smaller robot radius"
             )
         return PolygonMap.from_free_space(free, name=self.name)
+
+
+def _separate_holes(outer: Polygon, parts: list[Polygon]) -> np.ndarray:
+    """Bool array: the obstacle is a simple polygon strictly inside the boundary that
+    neither overlaps nor touches another obstacle."""
+    if not parts:
+        return np.zeros(0, bool)
+    arr = np.array(parts, dtype=object)
+    ok = shapely.contains_properly(outer, arr) & (shapely.get_num_interior_rings(arr) == 0)
+    a, b = shapely.STRtree(arr).query(arr, predicate="intersects")
+    ok[a[a != b]] = False
+    return ok
+
+
+def _add_holes(free: Any, holes: list[Polygon]) -> Any:
+    """Cut holes that lie strictly inside the free space and touch nothing into it."""
+    comps = _polygons_of(free)
+    inner = shapely.get_point(shapely.get_exterior_ring(np.array(holes, dtype=object)), 0)
+    which, hole_idx = shapely.STRtree(np.array(comps, dtype=object)).query(
+        inner, predicate="within")[::-1]
+    out = []
+    for k, comp in enumerate(comps):
+        mine = [holes[i].exterior.coords for i in hole_idx[which == k]]
+        out.append(Polygon(comp.exterior.coords, [r.coords for r in comp.interiors] + mine)
+                   if mine else comp)
+    return MultiPolygon(out) if len(out) > 1 else out[0]
 
 
 def _points(points: Any, what: str) -> np.ndarray:

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from shapely.geometry import MultiPolygon, box
 
+import gridbridge
 import polyplan
 from polyplan import PlanResult, SearchStats, Status
 from polyplan.cli import main
@@ -60,13 +61,26 @@ def _table_rows(out: str) -> list[list[str]]:
 # -- demo -------------------------------------------------------------------------------
 
 
+def _expected_planners() -> list[str]:
+    """Every polygon planner, then every grid planner (rows labelled ``name@resolution``),
+    which the demo finds through its ``polyplan.demo`` entry point."""
+    return list(polyplan.PLANNERS) + list(gridbridge.PLANNERS)
+
+
+def _planner_names(rows: list[list[str]]) -> list[str]:
+    return [r[0].split("@")[0] for r in rows]
+
+
 def _check_demo(capsys, tmp_path, args, png_name):
     rc = main(["demo", "--out", str(tmp_path / "out"), *args])
     out, err = capsys.readouterr()
     assert rc == 0, err
     rows = _table_rows(out)
-    assert [r[0] for r in rows] == list(polyplan.PLANNERS)
+    assert _planner_names(rows) == _expected_planners()
     assert all(r[1] == "solved" for r in rows)
+    exact = float(rows[0][2])
+    # Conservative grids keep every grid path feasible, so none beats the exact optimum.
+    assert all(float(r[2]) >= exact - 1e-9 for r in rows)
     png = tmp_path / "out" / png_name
     assert png.is_file() and png.stat().st_size > 20_000
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
@@ -92,7 +106,7 @@ def test_demo_table_is_aligned(capsys, tmp_path, map_file):
     main(["demo", "--out", str(tmp_path), "--map", str(map_file)])
     lines = capsys.readouterr().out.splitlines()
     head = next(i for i, line in enumerate(lines) if line.startswith("planner "))
-    table = lines[head:head + 2 + len(polyplan.PLANNERS)]
+    table = lines[head:head + 2 + len(_expected_planners())]
     # Right-aligned number columns: every row ends where the rule does.
     assert len({len(line) for line in table}) == 1
 
@@ -134,8 +148,8 @@ def test_demo_shows_every_registered_planner(capsys, tmp_path, map_file, monkeyp
     rc = main(["demo", "--out", str(tmp_path), "--map", str(map_file)])
     out, _ = capsys.readouterr()
     assert rc == 1  # one planner found no path
-    rows = {r[0]: r for r in _table_rows(out)}
-    assert list(rows) == list(polyplan.PLANNERS)
+    rows = {r[0].split("@")[0]: r for r in _table_rows(out)}
+    assert list(rows) == _expected_planners()
     assert rows[_Detour.name][1] == "solved"
     assert float(rows[_Detour.name][2]) >= float(rows["visibility_graph"][2])
     assert rows[_Stuck.name][1:4] == ["budget_exhausted", "-", "7"]

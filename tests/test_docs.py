@@ -8,12 +8,15 @@ import pkgutil
 
 import pytest
 
+import gridbridge
 import polyplan
 
 MODULES = sorted(
-    m.name for m in pkgutil.walk_packages(polyplan.__path__, prefix="polyplan.")
-    if m.name not in {"polyplan.__main__"}
-)
+    m.name
+    for pkg in (polyplan, gridbridge)
+    for m in pkgutil.walk_packages(pkg.__path__, prefix=pkg.__name__ + ".")
+    if not m.name.endswith("__main__")
+) + ["gridbridge", "polyplan"]
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -1,0 +1,77 @@
+"""gridbridge: occupancy grids from polygon maps and files, and the grid planners.
+
+Grid planners take and return world points and answer with :class:`polyplan.PlanResult`
+(a :class:`GridPlanResult` that also carries the cells), so they compare row by row with the
+exact polygon planners; :func:`compare` does exactly that.
+
+Examples
+--------
+>>> import polyplan, gridbridge
+>>> grid = gridbridge.rasterize(polyplan.datasets.load("office"), 0.2)
+>>> res = gridbridge.AStar(grid).query((2.0, 2.0), (27.0, 17.0))
+>>> res.status, sorted(gridbridge.PLANNERS)[:3]
+(<Status.SOLVED: 'solved'>, ['astar', 'dijkstra', 'distance_transform'])
+"""
+
+from __future__ import annotations
+
+from .astar import AStar
+from .compare import ComparisonRow, compare, comparison_table
+from .dijkstra import Dijkstra
+from .distance_transform import DistanceTransform
+from .formats import (
+    Scenario,
+    read_image,
+    read_movingai,
+    read_ros,
+    read_scenarios,
+    write_image,
+    write_movingai,
+    write_ros,
+)
+from .grid import OccupancyGrid
+from .grid_planner import PLANNERS, CellPlan, GridPlanner, GridPlanResult, register
+from .jps import JPS
+from .lazy_theta_star import LazyThetaStar
+from .line_of_sight import bresenham, line_of_sight, line_of_sight_many, supercover
+from .moves import MovementRule
+from .rasterize import rasterize
+from .simplify import simplify
+from .theta_star import ThetaStar
+from .vectorize import vectorize
+from .wavefront import Wavefront
+
+__all__ = [
+    "JPS",
+    "PLANNERS",
+    "AStar",
+    "CellPlan",
+    "ComparisonRow",
+    "Dijkstra",
+    "DistanceTransform",
+    "GridPlanResult",
+    "GridPlanner",
+    "LazyThetaStar",
+    "MovementRule",
+    "OccupancyGrid",
+    "Scenario",
+    "ThetaStar",
+    "Wavefront",
+    "bresenham",
+    "compare",
+    "comparison_table",
+    "line_of_sight",
+    "line_of_sight_many",
+    "rasterize",
+    "read_image",
+    "read_movingai",
+    "read_ros",
+    "read_scenarios",
+    "register",
+    "simplify",
+    "supercover",
+    "vectorize",
+    "write_image",
+    "write_movingai",
+    "write_ros",
+]
