@@ -198,8 +198,9 @@ def ratios(rows: list[dict]) -> list[str]:
             parts.append(f"JPS/w9 = {jps / w9:.2f}")
         if ppf:
             parts.append(f"python-pathfinding/AStar = {ppf / astar:.0f}x")
-        parts.append("DT field/csgraph = "
-                     f"{t['gridbridge DistanceTransform field'] / t['scipy csgraph.dijkstra field']:.2f}")
+        field_ratio = (t["gridbridge DistanceTransform field"]
+                       / t["scipy csgraph.dijkstra field"])
+        parts.append(f"DT field/csgraph = {field_ratio:.2f}")
         out.append("  ".join(parts))
     return out
 

@@ -1,11 +1,12 @@
 """A* on an occupancy grid, and the compiled best-first kernel that Dijkstra shares.
 
-The search runs on flat cell indices ``row * cols + col`` entirely inside one numba function:
-the open list is :mod:`gridbridge.grid_heap`'s array heap with lazy deletion, and the
-per-query arrays (cost so far, parent, open/closed state) are allocated for each query. Only
-the state array is zero-filled, and the others are read only where the state says they were
-written, so a query costs little more on a large grid than its expansions. The planner keeps
-no scratch between queries.
+The search runs on flat cell indices ``row * cols + col`` entirely inside one numba function.
+The allowed steps come from the planner's move table, built once from the movement rule;
+the open list is the array heap of :mod:`gridbridge.search_kernels` with lazy deletion, and
+the per-query arrays (cost so far, parent, open/closed state) are allocated for each query.
+Only the state array is zero-filled, and the others are read only where the state says they
+were written, so a query costs little more on a large grid than its expansions. The planner
+keeps no scratch between queries, so it can be shared.
 
 The heuristic is the octile distance for 8-connectivity (with or without corner cutting the
 steps still cost 1 and sqrt(2), so it stays consistent) and the Manhattan distance for
@@ -124,8 +125,8 @@ def best_first(masks, cols, source, target, offsets, drs, dcs, costs, heuristic,
     return status, g, parent, order, expanded, generated
 
 
-def run_best_first(planner: GridPlanner, moves: MoveTable, start: tuple[int, int],
-                   goal: tuple[int, int], max_expansions: int, heuristic: int) -> CellPlan:
+def run_best_first(moves: MoveTable, start: tuple[int, int], goal: tuple[int, int],
+                   max_expansions: int, heuristic: int) -> CellPlan:
     """One query of :func:`best_first` as a :class:`CellPlan` (shared by A* and Dijkstra)."""
     cols = moves.cols
     target = goal[0] * cols + goal[1]
@@ -202,4 +203,4 @@ class AStar(GridPlanner):
     def _plan(self, start: tuple[int, int], goal: tuple[int, int],
               max_expansions: int) -> CellPlan:
         heuristic = H_OCTILE if self.rule.connectivity == 8 else H_MANHATTAN
-        return run_best_first(self, self._moves, start, goal, max_expansions, heuristic)
+        return run_best_first(self._moves, start, goal, max_expansions, heuristic)

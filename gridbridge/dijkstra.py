@@ -61,7 +61,7 @@ class Dijkstra(GridPlanner):
 
     def _plan(self, start: tuple[int, int], goal: tuple[int, int],
               max_expansions: int) -> CellPlan:
-        return run_best_first(self, self._moves, start, goal, max_expansions, H_ZERO)
+        return run_best_first(self._moves, start, goal, max_expansions, H_ZERO)
 
     def field(self, source: Any) -> np.ndarray:
         """The cost from a world point's cell to every cell (the grid graph is undirected,

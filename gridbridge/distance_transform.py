@@ -41,6 +41,8 @@ _FORWARD_4 = np.array([2, 3], np.int64)  # left, up
 _BACKWARD_4 = np.array([0, 1], np.int64)  # right, down
 _FORWARD_8 = np.array([2, 6, 3, 7], np.int64)  # left, up-left, up, up-right
 _BACKWARD_8 = np.array([0, 4, 1, 5], np.int64)  # right, down-right, down, down-left
+for _dirs in (_FORWARD_4, _BACKWARD_4, _FORWARD_8, _BACKWARD_8):
+    _dirs.setflags(write=False)
 
 # Cells per block of the sweeps' skip bookkeeping (see _sweeps).
 _BLOCK = 32

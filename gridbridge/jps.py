@@ -56,6 +56,8 @@ __all__ = ["JPS"]
 _DIR = np.array([6, 3, 7, 2, -1, 0, 5, 1, 4], np.int64)
 _ROW_PART = np.array([-1, -1, -1, -1, 1, 1, 3, 3], np.int64)
 _COL_PART = np.array([-1, -1, -1, -1, 0, 2, 2, 0], np.int64)
+for _table in (_DIR, _ROW_PART, _COL_PART):
+    _table.setflags(write=False)
 
 
 @nb.njit(cache=True, inline="always")

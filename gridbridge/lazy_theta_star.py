@@ -9,7 +9,7 @@ Theta*, for paths of nearly the same length (the paper reports a length ratio of
 with a third of the checks).
 
 The search kernel is the one of :mod:`gridbridge.theta_star`, run with the lazy flag (and
-the open list the shared one of :mod:`gridbridge.grid_heap`); this module only names the
+the open list the shared one of :mod:`gridbridge.search_kernels`); this module only names the
 planner.
 
 Examples

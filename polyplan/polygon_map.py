@@ -624,7 +624,8 @@ class PolygonMap:
         where = self.describe_point(p)
         if where != "in free space":
             raise InvalidQueryError(
-                f"{role} ({float(p[0])!r}, {float(p[1])!r}) lies {where}; pick a point in free space"
+                f"{role} ({float(p[0])!r}, {float(p[1])!r}) lies {where}; "
+                "pick a point in free space"
             )
         return p
 

@@ -8,7 +8,7 @@ import pytest
 
 import gridbridge
 import polyplan
-from gridbridge.compare import ComparisonRow, _nice_resolution, demo_rows, comparison_table
+from gridbridge.compare import ComparisonRow, _nice_resolution, comparison_table, demo_rows
 from polyplan.errors import InvalidQueryError
 
 OFFICE = ((2.0, 2.0), (27.0, 17.0))

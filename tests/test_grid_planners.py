@@ -549,6 +549,11 @@ def test_bad_input_is_rejected():
                 cls(grid, cache_size=bad)
     with pytest.raises(InvalidQueryError, match="connectivity"):
         AStar(grid, connectivity=6)
+    for shape in ((0, 0), (0, 4)):  # empty grids build, and every point lies outside them
+        empty = OccupancyGrid(np.zeros(shape, bool))
+        for cls in ALL_PLANNERS:
+            with pytest.raises(InvalidQueryError, match="outside"):
+                cls(empty).query((0.5, 0.5), (0.5, 0.5))
     with pytest.raises(TypeError):
         AStar(grid, 4)  # options are keyword-only
 
