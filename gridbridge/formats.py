@@ -211,7 +211,7 @@ def read_movingai(path: PathLike, *, passable: Iterable[str] | str = PASSABLE
     >>> grid = read_movingai(path)
     >>> grid.shape, grid.blocked.astype(int).tolist()
     ((2, 4), [[0, 0, 1, 0], [0, 1, 1, 0]])
-    >>> read_movingai(path, passable=".GST").blocked.sum()
+    >>> int(read_movingai(path, passable=".GST").blocked.sum())
     2
     """
     table, _ = _terrain_table(passable)

@@ -178,9 +178,9 @@ def rasterize(pmap: PolygonMap, resolution: float, *, robot_radius: float = 0.0,
     array([[0, 0, 0, 0],
            [0, 1, 1, 0],
            [0, 0, 0, 0]])
-    >>> rasterize(pmap, 1.0, mode="center").blocked.sum()
+    >>> int(rasterize(pmap, 1.0, mode="center").blocked.sum())
     0
-    >>> rasterize(pmap, 0.5).blocked.sum(), rasterize(pmap, 0.5, robot_radius=0.5).shape
+    >>> int(rasterize(pmap, 0.5).blocked.sum()), rasterize(pmap, 0.5, robot_radius=0.5).shape
     (4, (6, 8))
     """
     if not isinstance(pmap, PolygonMap):
