@@ -17,6 +17,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from polyplan.errors import InvalidQueryError
+from polyplan.registry import check_budget, register_in
 from polyplan.result import BuildStats, PlanResult, SearchStats, Status, path_length
 
 from .grid import OccupancyGrid
@@ -30,13 +31,7 @@ PLANNERS: dict[str, type] = {}
 
 def register(cls: type) -> type:
     """Class decorator: add a grid planner class to :data:`PLANNERS` under ``cls.name``."""
-    for flag in ("name", "optimal", "any_angle", "incremental"):
-        if not hasattr(cls, flag):
-            raise TypeError(f"planner class {cls.__name__} lacks the class attribute {flag!r}")
-    if cls.name in PLANNERS and PLANNERS[cls.name] is not cls:
-        raise ValueError(f"a grid planner named {cls.name!r} is registered already")
-    PLANNERS[cls.name] = cls
-    return cls
+    return register_in(PLANNERS, cls)
 
 
 @dataclass(frozen=True)
@@ -147,16 +142,10 @@ class GridPlanner:
             names the point, the cell and the grid shape), or for a bad budget.
         """
         t0 = time.perf_counter()
-        if max_expansions is not None and (
-            isinstance(max_expansions, bool)
-            or not isinstance(max_expansions, int | np.integer) or max_expansions < 1
-        ):
-            raise InvalidQueryError(
-                f"max_expansions must be a positive integer or None, got {max_expansions!r}"
-            )
+        budget = check_budget(max_expansions)
         s, s_cell = self.grid.check_point(start, "start")
         g, g_cell = self.grid.check_point(goal, "goal")
-        plan = self._plan(s_cell, g_cell, -1 if max_expansions is None else int(max_expansions))
+        plan = self._plan(s_cell, g_cell, budget)
         return self._result(plan, s, g, time.perf_counter() - t0)
 
     def _result(self, plan: CellPlan, s: np.ndarray, g: np.ndarray,

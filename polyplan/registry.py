@@ -4,11 +4,13 @@ from __future__ import annotations
 
 from typing import Any, ClassVar, Protocol, runtime_checkable
 
+import numpy as np
+
 from .errors import InvalidQueryError
 from .polygon_map import PolygonMap
 from .result import BuildStats, PlanResult
 
-__all__ = ["Planner", "PLANNERS", "register", "shortest_path"]
+__all__ = ["Planner", "PLANNERS", "register", "register_in", "check_budget", "shortest_path"]
 
 
 @runtime_checkable
@@ -38,15 +40,39 @@ class Planner(Protocol):
 PLANNERS: dict[str, type] = {}
 
 
-def register(cls: type) -> type:
-    """Class decorator: add a planner class to :data:`PLANNERS` under ``cls.name``."""
+def register_in(registry: dict[str, type], cls: type) -> type:
+    """Add a planner class to a registry under ``cls.name`` (shared by polyplan's and
+    gridbridge's registries); the class must carry the capability flags."""
     for flag in ("name", "optimal", "any_angle", "incremental"):
         if not hasattr(cls, flag):
             raise TypeError(f"planner class {cls.__name__} lacks the class attribute {flag!r}")
-    if cls.name in PLANNERS and PLANNERS[cls.name] is not cls:
+    if cls.name in registry and registry[cls.name] is not cls:
         raise ValueError(f"a planner named {cls.name!r} is registered already")
-    PLANNERS[cls.name] = cls
+    registry[cls.name] = cls
     return cls
+
+
+def register(cls: type) -> type:
+    """Class decorator: add a planner class to :data:`PLANNERS` under ``cls.name``."""
+    return register_in(PLANNERS, cls)
+
+
+def check_budget(max_expansions: Any) -> int:
+    """Validate a query's ``max_expansions``: the budget as an int, -1 for none.
+
+    Raises
+    ------
+    InvalidQueryError
+        Unless it is None or a positive integer (a bool is not).
+    """
+    if max_expansions is None:
+        return -1
+    if isinstance(max_expansions, bool) or not isinstance(max_expansions, int | np.integer) \
+            or max_expansions < 1:
+        raise InvalidQueryError(
+            f"max_expansions must be a positive integer or None, got {max_expansions!r}"
+        )
+    return int(max_expansions)
 
 
 def shortest_path(

@@ -30,7 +30,7 @@ import numpy as np
 
 from .errors import InvalidQueryError
 from .polygon_map import PolygonMap
-from .registry import register
+from .registry import check_budget, register
 from .result import BuildStats, PlanResult, SearchStats, Status
 from .roadmap import Overlay, RoadmapArrays, make_roadmap, search
 from .segment_index import segment_blocked
@@ -206,13 +206,7 @@ class VisibilityGraph:
             positive integer.
         """
         t0 = time.perf_counter()
-        if max_expansions is not None and (
-            isinstance(max_expansions, bool)
-            or not isinstance(max_expansions, int | np.integer) or max_expansions < 1
-        ):
-            raise InvalidQueryError(
-                f"max_expansions must be a positive integer or None, got {max_expansions!r}"
-            )
+        budget = check_budget(max_expansions)
         s = self.pmap.check_point(start, "start")
         t = self.pmap.check_point(goal, "goal")
         idx = self.pmap.segment_index
@@ -226,7 +220,7 @@ class VisibilityGraph:
         overlay.link(0, seen_s)
         overlay.link(1, seen_t)
         out = search(self._arrays, overlay.node(0), overlay.node(1), overlay=overlay,
-                     max_expansions=max_expansions)
+                     max_expansions=None if budget < 0 else budget)
         stats = SearchStats(
             out.expansions,
             out.generated,
