@@ -15,13 +15,16 @@ Examples
 from __future__ import annotations
 
 from . import datasets, roadmap
+from .clearance import ClearancePlanner
 from .errors import InvalidMapError, InvalidQueryError, NoPathError, PolyplanError
+from .minimal_construct import MinimalConstruct
 from .plotting import plot
 from .polygon_map import EPS, PolygonMap
 from .random_world import random_world
 from .registry import PLANNERS, Planner, register, shortest_path
 from .result import BuildStats, PlanResult, SearchStats, Status, path_length
 from .visibility_graph import VisibilityGraph
+from .voronoi_roadmap import VoronoiRoadmap
 
 __version__ = "0.1.0"
 
@@ -29,8 +32,10 @@ __all__ = [
     "EPS",
     "PLANNERS",
     "BuildStats",
+    "ClearancePlanner",
     "InvalidMapError",
     "InvalidQueryError",
+    "MinimalConstruct",
     "NoPathError",
     "PlanResult",
     "Planner",
@@ -39,6 +44,7 @@ __all__ = [
     "SearchStats",
     "Status",
     "VisibilityGraph",
+    "VoronoiRoadmap",
     "datasets",
     "path_length",
     "plot",

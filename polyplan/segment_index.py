@@ -120,25 +120,26 @@ def _build_grid(ex0, ey0, ex1, ey1, x0, y0, cw, ch, nx, ny, tol):
 
 
 @nb.njit(cache=True)
-def _cell_blocks(k, ax, ay, bx, by, L, E, start, items, tol):
+def _cell_first_blocker(k, ax, ay, bx, by, L, E, start, items, tol):
     for q in range(start[k], start[k + 1]):
         e = items[q]
         if _edge_blocks(ax, ay, bx, by, L, E[e, 0], E[e, 1], E[e, 2], E[e, 3],
                         E[e, 4], E[e, 5], tol):
-            return True
-    return False
+            return e
+    return -1
 
 
 @nb.njit(cache=True)
-def segment_blocked(ax, ay, bx, by, E, start, items, grid, tol):
-    """Whether segment a-b meets an obstacle's interior (end points in closed free space).
+def first_blocking_edge(ax, ay, bx, by, E, start, items, grid, tol):
+    """Index of the first edge, in walk order from ``a``, that blocks segment a-b; -1 if
+    none does (end points in closed free space).
 
     ``E`` holds one row ``(cx, cy, dx, dy, px, py)`` per edge; ``grid`` is
-    ``(x0, y0, cw, ch, nx, ny)``.
+    ``(x0, y0, cw, ch, nx, ny)``. The index tells Minimal Construct which ring to insert.
     """
     L = math.hypot(bx - ax, by - ay)
     if L <= tol:
-        return False
+        return -1
     x0, y0, cw, ch = grid[0], grid[1], grid[2], grid[3]
     nx, ny = int(grid[4]), int(grid[5])
     fx, fy = (ax - x0) / cw, (ay - y0) / ch
@@ -161,10 +162,11 @@ def segment_blocked(ax, ay, bx, by, E, start, items, grid, tol):
     else:
         sy, tdy, tmy = 0, np.inf, np.inf
     for _ in range(nx + ny + 2):
-        if _cell_blocks(iy * nx + ix, ax, ay, bx, by, L, E, start, items, tol):
-            return True
+        e = _cell_first_blocker(iy * nx + ix, ax, ay, bx, by, L, E, start, items, tol)
+        if e >= 0:
+            return e
         if ix == jx and iy == jy:
-            return False
+            return -1
         if tmx < tmy:
             ix += sx
             tmx += tdx
@@ -174,7 +176,13 @@ def segment_blocked(ax, ay, bx, by, E, start, items, grid, tol):
         if ix < 0 or ix >= nx or iy < 0 or iy >= ny:
             break
     # Rounding walked the traversal off its path; the end cell is still owed a test.
-    return _cell_blocks(jy * nx + jx, ax, ay, bx, by, L, E, start, items, tol)
+    return _cell_first_blocker(jy * nx + jx, ax, ay, bx, by, L, E, start, items, tol)
+
+
+@nb.njit(cache=True)
+def segment_blocked(ax, ay, bx, by, E, start, items, grid, tol):
+    """Whether segment a-b meets an obstacle's interior (end points in closed free space)."""
+    return first_blocking_edge(ax, ay, bx, by, E, start, items, grid, tol) >= 0
 
 
 @nb.njit(cache=True)

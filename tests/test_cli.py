@@ -78,7 +78,7 @@ def _check_demo(capsys, tmp_path, args, png_name):
     rows = _table_rows(out)
     assert _planner_names(rows) == _expected_planners()
     assert all(r[1] == "solved" for r in rows)
-    exact = float(rows[0][2])
+    exact = float(next(r for r in rows if r[0] == "visibility_graph")[2])
     # Conservative grids keep every grid path feasible, so none beats the exact optimum.
     assert all(float(r[2]) >= exact - 1e-9 for r in rows)
     png = tmp_path / "out" / png_name
