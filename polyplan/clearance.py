@@ -27,18 +27,40 @@ that stays in free space; that first segment may be closer than ``c`` to obstacl
 its initial stretch, before its first point of clearance ``c``; the same holds for the last
 segment towards the goal. Every other point of the path keeps clearance ``c``. A start or
 goal with clearance ``c`` or more gets a path with clearance ``c`` everywhere.
+
+Narrow passages (``narrow="voronoi"``). A passage narrower than ``2 c`` is closed to the
+graph above. With ``narrow="block"`` (the default) it stays closed and a query that needs it
+gets ``NO_PATH``. With ``narrow="voronoi"`` the query first searches that same graph, so
+whenever a path keeps the clearance the answer is exactly the ``"block"`` one; only when that
+search finds no path does it search again on a union graph: the tangent graph plus the
+*narrow part* of the :class:`~polyplan.VoronoiRoadmap` of the map (built once, on first use,
+at its default resolution): its edges whose clearance is below ``c``. Every node of that part
+with clearance ``c`` or more (a *junction*, where a passage opens into free ``c``-space) is
+joined to the tangent points it sees on corner circles and to the other junctions by
+segments that keep the clearance, the same test the tangent graph uses. The clearance
+guarantee then cannot hold inside the narrow passages: there the path follows the Voronoi
+diagram, the largest clearance available (within about the roadmap's resolution), and
+``stats.extra["min_clearance"]`` reports the real minimum; ``stats.extra["voronoi_fallback"]``
+says whether the path goes through such a passage. A Voronoi edge is straight between
+diagram samples, so where its clearance drops below ``c`` the whole edge belongs to the
+narrow part, and the path may come closer than ``c`` on the stretch of that edge before the
+passage (always following the diagram, never closer than the passage itself). On the union
+graph a query point closer than ``c`` to an obstacle (or with no other link) is also joined
+to its nearest Voronoi nodes in plain sight.
 """
 
 from __future__ import annotations
 
 import math
 import time
+from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar
 
 import networkx as nx
 import numba as nb
 import numpy as np
 import shapely
+from scipy.spatial import cKDTree
 
 from .errors import InvalidQueryError
 from .polygon_map import PolygonMap
@@ -50,7 +72,7 @@ from .visibility_graph import VisibilityGraph
 __all__ = ["ClearancePlanner", "NARROW_POLICIES"]
 
 #: Allowed values of ``narrow``: what happens in passages narrower than twice the clearance.
-NARROW_POLICIES = ("block",)
+NARROW_POLICIES = ("block", "voronoi")
 
 # Largest angle one chord of a polygonised arc spans. The circumscribed polygon is longer
 # than the arc by about θ²/12 of the arc's length: 2e-4 here.
@@ -197,6 +219,28 @@ class _WeightedOverlay(Overlay):
         return indptr, d2[order], w2[order]
 
 
+@dataclass(frozen=True)
+class _Graph:
+    """A search graph: nodes on corner circles first (in (circle, angle) order), then free
+    nodes (Voronoi nodes of the narrow fallback), with ``node_circle`` = -1."""
+
+    pos: np.ndarray
+    node_circle: np.ndarray
+    node_rel: np.ndarray
+    circle_ptr: np.ndarray
+    n_circ: int
+    arrays: RoadmapArrays
+    edges: np.ndarray
+    weights: np.ndarray
+    n_links: int
+    n_arcs: int
+    idmap: np.ndarray
+    #: Free nodes that keep the clearance and end a narrow Voronoi edge (graph ids).
+    junctions: np.ndarray = field(default_factory=lambda: np.empty(0, np.int64))
+    #: KD tree over the free nodes (``None`` when there are none).
+    kd: Any = None
+
+
 @register
 class ClearancePlanner:
     """Shortest paths that keep a clearance from obstacles, with exact circular arcs.
@@ -209,9 +253,11 @@ class ClearancePlanner:
         Distance to keep from every obstacle and from the boundary, in map units, >= 0.
         Default: 1 % of the larger side of the map's bounding box. 0 gives the visibility
         graph's paths.
-    narrow : {"block"}, default "block"
-        Passages narrower than ``2 * clearance`` are closed. (A ``"voronoi"`` fallback
-        through them is not implemented.)
+    narrow : {"block", "voronoi"}, default "block"
+        What happens to passages narrower than ``2 * clearance``: ``"block"`` closes them;
+        ``"voronoi"`` lets a query that has no clearance-keeping path go through them along
+        the Voronoi diagram (maximum clearance available, below ``clearance``: see the
+        module docstring; ``stats.extra["min_clearance"]`` reports the real minimum).
 
     Attributes
     ----------
@@ -222,6 +268,8 @@ class ClearancePlanner:
         roadmap convention), ``"length"`` = exact length, ``"arc"`` = whether it is an arc.
     build_stats : BuildStats
         Build time, graph size, ``tangents_tested``, ``arcs``.
+    voronoi : VoronoiRoadmap or None
+        With ``narrow="voronoi"``: the roadmap of the fallback, once a query needed it.
 
     Notes
     -----
@@ -263,6 +311,9 @@ class ClearancePlanner:
         self.pmap = pmap
         self.clearance = _check_clearance(clearance, pmap)
         self.narrow = narrow
+        self.voronoi = None
+        self._union_built = False
+        self._union_graph: _Graph | None = None
         xmin, ymin, xmax, ymax = pmap.bounds
         c = self.clearance
         # Tangent segments touch their circles at distance exactly c: the slack covers the
@@ -430,6 +481,30 @@ class ClearancePlanner:
         clear[clear] = self.pmap.contains(end_pts[clear])
         circle = np.concatenate([ci, cj, end_circle[clear]]).astype(np.int64)
         pts = np.concatenate([pa, pb, end_pts[clear]])
+        pairs = np.column_stack([np.arange(m), m + np.arange(m)])
+        # Kept for the union with the Voronoi roadmap (narrow="voronoi").
+        self._raw = (circle, pts, pairs)
+        g = self._assemble(circle, pts, np.empty((0, 2)), pairs)
+        self._g = g
+        self._node_circle, self._node_rel = g.node_circle, g.node_rel
+        self._pos, self._circle_ptr, self._arrays = g.pos, g.circle_ptr, g.arrays
+        self._pos.setflags(write=False)
+        self._n_arcs = g.n_arcs
+        edges, weights = g.edges, g.weights
+        graph = nx.Graph()
+        for k, (x, y) in enumerate(self._pos.tolist()):
+            graph.add_node(k, pos=(x, y), corner=int(self._corners[self._node_circle[k]]))
+        chord = np.hypot(*(self._pos[edges[:, 0]] - self._pos[edges[:, 1]]).T)
+        for k, ((u, v), w, ch) in enumerate(zip(edges.tolist(), weights.tolist(),
+                                                chord.tolist())):
+            graph.add_edge(u, v, weight=ch, length=w, arc=k >= g.n_links)
+        self.graph = nx.freeze(graph)
+
+    def _assemble(self, circle: np.ndarray, pts: np.ndarray, free_pos: np.ndarray,
+                  pairs: np.ndarray) -> _Graph:
+        """Search graph of points on corner circles (merged per (circle, angle)), free
+        nodes, straight links ``pairs`` (indices into ``pts`` then ``free_pos``) and the
+        clear arcs between neighbouring points of each circle."""
         rel = self._range_angle(circle, pts)
         # One node per distinct (circle, angle): offset edges of collinear corners share them.
         order = np.lexsort((rel, circle))
@@ -440,34 +515,36 @@ class ClearancePlanner:
         node = np.empty(len(order), np.int64)
         node[order] = node_of_sorted
         first = order[~same]
-        self._node_circle = circle[first]
-        self._node_rel = rel[first]
-        ctr = self._centres[self._node_circle]
-        ang = self._a0[self._node_circle] + self._node_rel
-        self._pos = ctr + self.clearance * np.column_stack([np.cos(ang), np.sin(ang)])
-        self._pos.setflags(write=False)
-        tan_edges = np.column_stack([node[:m], node[m:2 * m]])
-        tan_w = np.hypot(*(self._pos[tan_edges[:, 0]] - self._pos[tan_edges[:, 1]]).T)
+        node_circle = circle[first]
+        node_rel = rel[first]
+        ang = self._a0[node_circle] + node_rel
+        on_circle = self._centres[node_circle] + self.clearance * np.column_stack(
+            [np.cos(ang), np.sin(ang)])
+        n_circ = len(first)
+        idmap = np.concatenate([node, n_circ + np.arange(len(free_pos))]).astype(np.int64)
+        pos = np.concatenate([on_circle, np.asarray(free_pos, float).reshape(-1, 2)])
+        links = idmap[np.asarray(pairs, np.int64).reshape(-1, 2)]
+        links = links[links[:, 0] != links[:, 1]]
+        link_w = np.hypot(*(pos[links[:, 0]] - pos[links[:, 1]]).T)
         # Nodes are numbered in (circle, angle) order, so arc candidates are neighbours.
-        self._circle_ptr = np.searchsorted(self._node_circle, np.arange(nc + 1))
-        a_ids = np.flatnonzero(self._node_circle[1:] == self._node_circle[:-1])
-        arc_ok = self._arcs_clear(self._node_circle[a_ids], self._node_rel[a_ids],
-                                  self._node_rel[a_ids + 1])
+        circle_ptr = np.searchsorted(node_circle, np.arange(len(self._centres) + 1))
+        a_ids = np.flatnonzero(node_circle[1:] == node_circle[:-1])
+        arc_ok = self._arcs_clear(node_circle[a_ids], node_rel[a_ids], node_rel[a_ids + 1])
         a_ids = a_ids[arc_ok]
         arc_edges = np.column_stack([a_ids, a_ids + 1])
-        arc_w = self.clearance * (self._node_rel[a_ids + 1] - self._node_rel[a_ids])
-        self._n_arcs = len(a_ids)
-        edges = np.concatenate([tan_edges, arc_edges]).astype(np.int64)
-        weights = np.concatenate([tan_w, arc_w])
-        self._arrays = RoadmapArrays.from_edges(self._pos, edges, weights)
-        g = nx.Graph()
-        for k, (x, y) in enumerate(self._pos.tolist()):
-            g.add_node(k, pos=(x, y), corner=int(self._corners[self._node_circle[k]]))
-        chord = np.hypot(*(self._pos[edges[:, 0]] - self._pos[edges[:, 1]]).T)
-        for k, ((u, v), w, ch) in enumerate(zip(edges.tolist(), weights.tolist(),
-                                                chord.tolist())):
-            g.add_edge(u, v, weight=ch, length=w, arc=k >= m)
-        self.graph = nx.freeze(g)
+        arc_w = self.clearance * (node_rel[a_ids + 1] - node_rel[a_ids])
+        edges = np.concatenate([links, arc_edges]).astype(np.int64)
+        weights = np.concatenate([link_w, arc_w])
+        n_free = len(free_pos)
+        return _Graph(
+            pos=pos,
+            node_circle=np.concatenate([node_circle, np.full(n_free, -1)]).astype(np.int64),
+            node_rel=np.concatenate([node_rel, np.zeros(n_free)]),
+            circle_ptr=circle_ptr, n_circ=n_circ,
+            arrays=RoadmapArrays.from_edges(pos, edges, weights),
+            edges=edges, weights=weights, n_links=len(links), n_arcs=len(a_ids),
+            idmap=idmap,
+        )
 
     # -- query --------------------------------------------------------------------------
 
@@ -487,18 +564,83 @@ class ClearancePlanner:
         ok = self._in_range(circ, self._rel_angle(circ, pts))
         return circ[ok], pts[ok]
 
-    def _attach(self, p: np.ndarray, near: bool):
+    def _attach(self, g: _Graph, p: np.ndarray, near: bool):
         """Links from p: tangent points on circles, plus every roadmap node when p lies
-        closer than the clearance to an obstacle (so it can get out of a corner)."""
+        closer than the clearance to an obstacle (so it can get out of a corner). On the
+        union graph also the junctions in clear sight, and, for a p closer than the
+        clearance or with no other link, the nearest Voronoi nodes in plain sight."""
         circ, pts = self._point_tangents(p)
-        targets = pts
-        if near:
-            targets = np.concatenate([pts, self._pos])
+        ids = [np.arange(g.n_circ)] if near else []
+        ids.append(g.junctions)
+        ids = np.concatenate(ids).astype(np.int64)
+        targets = np.concatenate([pts, g.pos[ids]])
         src = np.broadcast_to(p, targets.shape)
         ok = self.pmap.segments_free(src, targets)
         ok[ok] = self._clear(src[ok], targets[ok], head=True)
         k = len(pts)
-        return circ[ok[:k]], pts[ok[:k]], np.flatnonzero(ok[k:])
+        nodes = ids[ok[k:]]
+        if g.kd is not None and (near or not ok.any()):
+            n_free = len(g.pos) - g.n_circ
+            _, nearest = g.kd.query(p, k=min(8, n_free))
+            nearest = g.n_circ + np.atleast_1d(nearest).astype(np.int64)
+            seen = self.pmap.segments_free(np.broadcast_to(p, (len(nearest), 2)),
+                                           g.pos[nearest])
+            nodes = np.unique(np.concatenate([nodes, nearest[seen]]))
+        return circ[ok[:k]], pts[ok[:k]], nodes
+
+    def _union(self) -> _Graph | None:
+        """The clearance graph joined with the narrow part of the Voronoi roadmap (built on
+        first use; ``None`` when no Voronoi edge is narrower than the clearance)."""
+        if self._union_built:
+            return self._union_graph
+        from .voronoi_roadmap import VoronoiRoadmap  # only narrow="voronoi" pays for it
+
+        c = self.clearance
+        vr = VoronoiRoadmap(self.pmap)
+        self.voronoi = vr
+        vg = vr.graph
+        narrow = np.array([(u, v) for u, v, ec in vg.edges(data="clearance") if ec < c],
+                          dtype=np.int64).reshape(-1, 2)
+        self._union_built = True
+        if not len(narrow):
+            self._union_graph = None
+            return None
+        nodes = np.unique(narrow)
+        local = np.full(vg.number_of_nodes(), -1, np.int64)
+        local[nodes] = np.arange(len(nodes))
+        vpos = np.array([vg.nodes[int(u)]["pos"] for u in nodes], dtype=float)
+        vclear = np.array([vg.nodes[int(u)]["clearance"] for u in nodes], dtype=float)
+        jloc = np.flatnonzero(vclear >= c)
+        # Junction -> tangent points on corner circles, kept where the segment keeps c.
+        jc, jp, jo = [], [], []
+        for k in jloc:
+            circ, pts = self._point_tangents(vpos[k])
+            src = np.broadcast_to(vpos[k], pts.shape)
+            ok = self.pmap.segments_free(src, pts)
+            ok[ok] = self._clear(src[ok], pts[ok])
+            jc.append(circ[ok])
+            jp.append(pts[ok])
+            jo.append(np.full(int(ok.sum()), k))
+        jc = np.concatenate(jc).astype(np.int64) if jc else np.empty(0, np.int64)
+        jp = np.concatenate(jp) if jp else np.empty((0, 2))
+        jo = np.concatenate(jo).astype(np.int64) if jo else np.empty(0, np.int64)
+        # Junction <-> junction where the straight segment keeps c (no corner in between).
+        iu, ju = np.triu_indices(len(jloc), 1)
+        iu, ju = jloc[iu], jloc[ju]
+        ok = self.pmap.segments_free(vpos[iu], vpos[ju]) if len(iu) else np.zeros(0, bool)
+        ok[ok] = self._clear(vpos[iu[ok]], vpos[ju[ok]])
+        circle, pts, pairs = self._raw
+        n_pts = len(circle) + len(jc)
+        all_pairs = np.concatenate([
+            pairs,
+            np.column_stack([len(circle) + np.arange(len(jc)), n_pts + jo]),
+            np.column_stack([n_pts + iu[ok], n_pts + ju[ok]]),
+            n_pts + local[narrow],
+        ]).astype(np.int64)
+        g = self._assemble(np.concatenate([circle, jc]).astype(np.int64),
+                           np.concatenate([pts, jp]), vpos, all_pairs)
+        self._union_graph = replace(g, junctions=g.n_circ + jloc, kd=cKDTree(vpos))
+        return self._union_graph
 
     def query(self, start: Any, goal: Any, *, max_expansions: int | None = None) -> PlanResult:
         """Shortest path from ``start`` to ``goal`` that keeps the clearance.
@@ -509,15 +651,19 @@ class ClearancePlanner:
             Points in the closed free space; closer than ``clearance`` to an obstacle is
             allowed (see the module docstring for what the path guarantees then).
         max_expansions : int, optional
-            Stop with ``Status.BUDGET_EXHAUSTED`` after this many A* expansions.
+            Stop with ``Status.BUDGET_EXHAUSTED`` after this many A* expansions (per
+            search: the ``narrow="voronoi"`` fallback runs a second one).
 
         Returns
         -------
         PlanResult
-            ``SOLVED`` with the polyline, or ``NO_PATH`` when no path keeps the clearance.
-            ``stats.extra`` holds ``exact_length`` (tangents plus exact arcs),
-            ``min_clearance`` (distance of the returned polyline to the obstacles) and
-            ``clearance``.
+            ``SOLVED`` with the polyline, or ``NO_PATH`` when no path keeps the clearance
+            (with ``narrow="voronoi"``: when none exists even through narrow passages).
+            ``stats.extra`` holds ``exact_length`` (tangents plus exact arcs, plus the
+            Voronoi edges of a fallback path), ``min_clearance`` (distance of the returned
+            polyline to the obstacles), ``clearance`` and, with ``narrow="voronoi"``,
+            ``voronoi_fallback`` (whether the path goes through a narrow passage; then
+            ``min_clearance`` may be below ``clearance``).
 
         Raises
         ------
@@ -535,9 +681,10 @@ class ClearancePlanner:
             )
         s = self.pmap.check_point(start, "start")
         t = self.pmap.check_point(goal, "goal")
+        fb = {"voronoi_fallback": False} if self.narrow == "voronoi" else {}
         if self._vg is not None:
             res = self._vg.query(s, t, max_expansions=max_expansions)
-            extra = {**res.stats.extra, "clearance": 0.0}
+            extra = {**res.stats.extra, "clearance": 0.0, **fb}
             if res.ok:
                 extra.update(exact_length=res.length, min_clearance=self._min_clearance(
                     res.path))
@@ -547,7 +694,7 @@ class ClearancePlanner:
         if np.array_equal(s, t):
             stats = SearchStats(0, 0, time.perf_counter() - t0,
                                 {"exact_length": 0.0, "clearance": self.clearance,
-                                 "min_clearance": self._min_clearance(np.array([s]))})
+                                 "min_clearance": self._min_clearance(np.array([s])), **fb})
             return self._finish(np.array([s, t]), Status.SOLVED, stats)
         near = [self._min_clearance(np.array([p])) < self.clearance for p in (s, t)]
         direct = self.pmap.segments_free(s, t)[0] and self._clear(
@@ -556,44 +703,61 @@ class ClearancePlanner:
             stats = SearchStats(0, 0, time.perf_counter() - t0,
                                 {"exact_length": float(math.dist(s, t)),
                                  "clearance": self.clearance,
-                                 "min_clearance": self._min_clearance(np.array([s, t]))})
+                                 "min_clearance": self._min_clearance(np.array([s, t])),
+                                 **fb})
             return self._finish(np.array([s, t]), Status.SOLVED, stats)
-        sc, sp, sn = self._attach(s, near[0])
-        tc, tp, tn = self._attach(t, near[1])
+        out, path, extra = self._solve(self._g, s, t, near, max_expansions)
+        expansions, generated = out.expansions, out.generated
+        if out.status is Status.NO_PATH and self.narrow == "voronoi":
+            union = self._union()
+            if union is not None:
+                out, path, extra = self._solve(union, s, t, near, max_expansions)
+                expansions += out.expansions
+                generated += out.generated
+                fb["voronoi_fallback"] = out.status is Status.SOLVED
+        extra.update(fb)
+        if out.status is not Status.SOLVED:
+            stats = SearchStats(expansions, generated, time.perf_counter() - t0, extra)
+            return self._finish(None, out.status, stats)
+        extra.update(exact_length=out.cost, min_clearance=self._min_clearance(path))
+        stats = SearchStats(expansions, generated, time.perf_counter() - t0, extra)
+        return self._finish(path, Status.SOLVED, stats)
+
+    def _solve(self, g: _Graph, s: np.ndarray, t: np.ndarray, near, max_expansions):
+        """Attach start and goal to graph g and search: (outcome, polyline or None, extra)."""
+        sc, sp, sn = self._attach(g, s, near[0])
+        tc, tp, tn = self._attach(g, t, near[1])
         # Overlay nodes: 0 = start, 1 = goal, then the start's and the goal's tangent points.
         q_circ = np.concatenate([sc, tc]).astype(np.int64)
         q_pts = np.concatenate([sp, tp])
         q_rel = self._range_angle(q_circ, q_pts)
-        overlay = _WeightedOverlay(self._arrays, np.concatenate([[s, t], q_pts]))
-        base_n = self._arrays.n
+        overlay = _WeightedOverlay(g.arrays, np.concatenate([[s, t], q_pts]))
+        base_n = g.arrays.n
         overlay.link(0, np.concatenate([base_n + 2 + np.arange(len(sc)), sn]))
         overlay.link(1, np.concatenate([base_n + 2 + len(sc) + np.arange(len(tc)), tn]))
-        src, dst, w = self._arc_links(q_circ, q_rel, base_n + 2)
+        src, dst, w = self._arc_links(g, q_circ, q_rel, base_n + 2)
         overlay.link_pairs(src, dst, w)
-        out = search(self._arrays, overlay.node(0), overlay.node(1), overlay=overlay,
+        out = search(g.arrays, overlay.node(0), overlay.node(1), overlay=overlay,
                      max_expansions=max_expansions)
         extra = {"clearance": self.clearance, "start_links": len(sc) + len(sn),
                  "goal_links": len(tc) + len(tn)}
         if out.status is not Status.SOLVED:
-            stats = SearchStats(out.expansions, out.generated, time.perf_counter() - t0, extra)
-            return self._finish(None, out.status, stats)
-        node_circ = np.concatenate([self._node_circle, [-1, -1], q_circ])
-        node_rel = np.concatenate([self._node_rel, [0.0, 0.0], q_rel])
+            return out, None, extra
+        node_circ = np.concatenate([g.node_circle, [-1, -1], q_circ])
+        node_rel = np.concatenate([g.node_rel, [0.0, 0.0], q_rel])
         path = self._polyline(out.nodes, overlay, node_circ, node_rel)
         path[0], path[-1] = s, t
-        extra.update(exact_length=out.cost, min_clearance=self._min_clearance(path))
-        stats = SearchStats(out.expansions, out.generated, time.perf_counter() - t0, extra)
-        return self._finish(path, Status.SOLVED, stats)
+        return out, path, extra
 
-    def _arc_links(self, q_circ: np.ndarray, q_rel: np.ndarray, first_id: int):
+    def _arc_links(self, g: _Graph, q_circ: np.ndarray, q_rel: np.ndarray, first_id: int):
         """Arc edges joining each query tangent point to its neighbours on its circle
         (roadmap nodes or other query points), where the arc keeps the clearance."""
         src, dst, cir, ra, rb = [], [], [], [], []
         for ci in np.unique(q_circ):
-            lo, hi = self._circle_ptr[ci], self._circle_ptr[ci + 1]
+            lo, hi = g.circle_ptr[ci], g.circle_ptr[ci + 1]
             mine = np.flatnonzero(q_circ == ci)
             ids = np.concatenate([np.arange(lo, hi), first_id + mine])
-            rel = np.concatenate([self._node_rel[lo:hi], q_rel[mine]])
+            rel = np.concatenate([g.node_rel[lo:hi], q_rel[mine]])
             is_q = np.concatenate([np.zeros(hi - lo, bool), np.ones(len(mine), bool)])
             order = np.argsort(rel, kind="stable")
             ids, rel, is_q = ids[order], rel[order], is_q[order]

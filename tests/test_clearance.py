@@ -189,8 +189,11 @@ def test_bad_clearance_raises(bad):
 
 
 def test_bad_options_raise():
-    with pytest.raises(InvalidQueryError, match=r"narrow must be one of \('block',\), got 'x'"):
+    with pytest.raises(InvalidQueryError,
+                       match=r"narrow must be one of \('block', 'voronoi'\), got 'x'"):
         ClearancePlanner(ONE_BOX, narrow="x")
+    with pytest.raises(InvalidQueryError, match="narrow must be one of"):
+        ClearancePlanner(ONE_BOX, narrow=None)
     with pytest.raises(InvalidQueryError, match="PolygonMap"):
         ClearancePlanner(ONE_BOX.free_space)
     cp = ClearancePlanner(ONE_BOX)
@@ -205,3 +208,105 @@ def test_budget_exhausts():
     res = cp.query((1, 5), (9, 5), max_expansions=1)
     assert res.status is Status.BUDGET_EXHAUSTED
     assert cp.query((1, 5), (9, 5), max_expansions=10**6).ok
+
+
+# Two walls leave a passage of width 1 between y = 5 and y = 6: the only way across.
+GAP = PolygonMap(SQUARE, [[(4, 0), (6, 0), (6, 5), (4, 5)], [(4, 6), (6, 6), (6, 10), (4, 10)]],
+                 name="gap")
+# The same passage, and a wide opening (width 2) above the upper wall.
+GAP_AND_DOOR = PolygonMap(SQUARE, [[(4, 0), (6, 0), (6, 5), (4, 5)],
+                                   [(4, 6), (6, 6), (6, 8), (4, 8)]], name="gap_and_door")
+
+
+@pytest.mark.parametrize(("s", "t"), [((1, 5.5), (9, 5.5)), ((1, 1), (9, 9)),
+                                      ((2, 8), (8, 2))])
+def test_narrow_voronoi_goes_through_a_passage_that_block_closes(s, t):
+    c = 0.7  # 2c = 1.4 > 1: the passage is too narrow to keep the clearance
+    blocked = ClearancePlanner(GAP, clearance=c).query(s, t)
+    assert blocked.status is Status.NO_PATH
+    cp = ClearancePlanner(GAP, clearance=c, narrow="voronoi")
+    res = cp.query(s, t)
+    assert res.status is Status.SOLVED
+    assert_path_valid(GAP, res, s, t)
+    extra = res.stats.extra
+    assert extra["voronoi_fallback"] is True
+    # Inside the passage the path follows the Voronoi diagram: its centre line y = 5.5.
+    h = cp.voronoi.build_stats.extra["resolution"]
+    assert extra["min_clearance"] == pytest.approx(0.5, abs=h)
+    assert extra["min_clearance"] == pytest.approx(
+        float(segment_clearance(GAP, res.path).min()), abs=1e-12)
+    inside = res.path[(res.path[:, 0] > 4) & (res.path[:, 0] < 6)]
+    assert len(inside) and np.abs(inside[:, 1] - 5.5).max() <= h
+    # Away from the passage the path keeps the clearance: closer only within the walls' reach.
+    line = shapely.linestrings(res.path)
+    pts = shapely.get_coordinates(shapely.segmentize(line, 0.01))
+    far = (pts[:, 0] < 4 - c) | (pts[:, 0] > 6 + c)
+    assert far.any() and (clearance_of(GAP, pts[far]) >= c - 1e-9).all()
+    assert extra["exact_length"] <= res.length * (1 + 1e-12)
+    assert res.length <= extra["exact_length"] * (1 + 3e-4)
+    assert res.length >= math.dist(s, t) - 1e-12
+    back = cp.query(t, s)
+    assert back.ok and back.stats.extra["exact_length"] == pytest.approx(extra["exact_length"],
+                                                                         rel=1e-9)
+
+
+def test_narrow_voronoi_is_only_a_fallback():
+    # The passage would be shorter, but a path that keeps the clearance exists: it wins.
+    c = 0.7
+    s, t = (1, 5.5), (9, 5.5)
+    block = ClearancePlanner(GAP_AND_DOOR, clearance=c).query(s, t)
+    res = ClearancePlanner(GAP_AND_DOOR, clearance=c, narrow="voronoi").query(s, t)
+    assert block.ok and res.ok
+    assert res.stats.extra["voronoi_fallback"] is False
+    assert res.stats.extra["exact_length"] == block.stats.extra["exact_length"]
+    assert res.stats.extra["min_clearance"] >= c - 1e-9
+    assert res.path.tolist() == block.path.tolist()
+
+
+@pytest.mark.parametrize("map_name", ["one_hole", "u_obstacle", "shipped_office"])
+def test_narrow_voronoi_matches_block_when_no_passage_is_narrow(map_name):
+    pmap = get_map(map_name)
+    block = ClearancePlanner(pmap)
+    vor = ClearancePlanner(pmap, narrow="voronoi")
+    for s, t in get_queries(map_name)[:6]:
+        a, b = block.query(s, t), vor.query(s, t)
+        assert a.ok and b.ok
+        assert b.stats.extra["exact_length"] == a.stats.extra["exact_length"]
+        assert b.stats.extra["voronoi_fallback"] is False
+
+
+def test_narrow_voronoi_still_fails_between_free_components():
+    # A wall across the whole map: no passage at all, however narrow.
+    pmap = PolygonMap(SQUARE, [[(4, 0), (6, 0), (6, 10), (4, 10)]])
+    res = ClearancePlanner(pmap, clearance=0.5, narrow="voronoi").query((1, 5), (9, 5))
+    assert res.status is Status.NO_PATH
+    assert res.stats.extra["voronoi_fallback"] is False
+
+
+def test_narrow_voronoi_with_zero_clearance_is_the_visibility_graph():
+    cp = ClearancePlanner(GAP, clearance=0, narrow="voronoi")
+    res = cp.query((1, 1), (9, 9))
+    assert_same_length(res, polyplan.VisibilityGraph(GAP).query((1, 1), (9, 9)), 1e-12)
+    assert res.stats.extra["voronoi_fallback"] is False
+
+
+@pytest.mark.parametrize("map_name", ["shipped_narrow_passage", "random_25_5", "u_room"])
+def test_narrow_voronoi_connects_what_a_large_clearance_closes(map_name):
+    pmap = get_map(map_name)
+    xmin, ymin, xmax, ymax = pmap.bounds
+    c = 0.06 * max(xmax - xmin, ymax - ymin)
+    block = ClearancePlanner(pmap, clearance=c)
+    vor = ClearancePlanner(pmap, clearance=c, narrow="voronoi")
+    fallbacks = 0
+    for s, t in get_queries(map_name):
+        a, b = block.query(s, t), vor.query(s, t)
+        assert b.ok, (s, t)  # every query of the corpus lies in one free component
+        assert_path_valid(pmap, b, s, t)
+        fallbacks += b.stats.extra["voronoi_fallback"]
+        assert b.stats.extra["voronoi_fallback"] is not a.ok
+        if a.ok:
+            assert b.path.tolist() == a.path.tolist()
+        assert b.stats.extra["min_clearance"] == pytest.approx(
+            float(segment_clearance(pmap, b.path).min()), abs=1e-12)
+        assert b.stats.extra["exact_length"] <= b.length * (1 + 1e-12)
+    assert fallbacks > 0
