@@ -19,6 +19,7 @@ from .astar import AStar
 from .compare import ComparisonRow, compare, comparison_table
 from .dijkstra import Dijkstra
 from .distance_transform import DistanceTransform
+from .dstar_lite import DStarLite
 from .formats import (
     Scenario,
     read_image,
@@ -34,6 +35,7 @@ from .grid_planner import PLANNERS, CellPlan, GridPlanner, GridPlanResult, regis
 from .jps import JPS
 from .lazy_theta_star import LazyThetaStar
 from .line_of_sight import bresenham, line_of_sight, line_of_sight_many, supercover
+from .lpa_star import LPAStar
 from .moves import MovementRule
 from .rasterize import rasterize
 from .simplify import simplify
@@ -47,10 +49,12 @@ __all__ = [
     "AStar",
     "CellPlan",
     "ComparisonRow",
+    "DStarLite",
     "Dijkstra",
     "DistanceTransform",
     "GridPlanResult",
     "GridPlanner",
+    "LPAStar",
     "LazyThetaStar",
     "MovementRule",
     "OccupancyGrid",

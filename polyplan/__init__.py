@@ -14,9 +14,10 @@ Examples
 
 from __future__ import annotations
 
-from . import datasets, roadmap
+from . import datasets, goal_field, roadmap
 from .clearance import ClearancePlanner
 from .errors import InvalidMapError, InvalidQueryError, NoPathError, PolyplanError
+from .goal_field import GoalField
 from .minimal_construct import MinimalConstruct
 from .plotting import plot
 from .polygon_map import EPS, PolygonMap
@@ -33,6 +34,7 @@ __all__ = [
     "PLANNERS",
     "BuildStats",
     "ClearancePlanner",
+    "GoalField",
     "InvalidMapError",
     "InvalidQueryError",
     "MinimalConstruct",
@@ -46,6 +48,7 @@ __all__ = [
     "VisibilityGraph",
     "VoronoiRoadmap",
     "datasets",
+    "goal_field",
     "path_length",
     "plot",
     "random_world",

@@ -10,6 +10,8 @@ import numpy as np
 import pytest
 import shapely
 from conftest import get_map, get_queries, get_vg
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import polyplan
 from polyplan import InvalidQueryError, PolygonMap, Status
@@ -310,3 +312,30 @@ def test_narrow_voronoi_connects_what_a_large_clearance_closes(map_name):
             float(segment_clearance(pmap, b.path).min()), abs=1e-12)
         assert b.stats.extra["exact_length"] <= b.length * (1 + 1e-12)
     assert fallbacks > 0
+
+
+@settings(max_examples=12, deadline=None, derandomize=True)
+@given(k=st.integers(1, 10), seed=st.integers(0, 10_000), qseed=st.integers(0, 10_000),
+       c1=st.floats(0.2, 2.0), c2=st.floats(0.2, 2.0))
+def test_property_clearance_kept_and_monotone_on_random_worlds(k, seed, qseed, c1, c2):
+    pmap = polyplan.random_world(k, seed=seed)
+    lo, hi = sorted((c1, c2))
+    pts = pmap.sample_free(40, seed=qseed)
+    # Ends that are themselves clear of the larger clearance, so no end exception applies.
+    pts = pts[clearance_of(pmap, pts) >= hi + 1e-6]
+    if len(pts) < 2:
+        return
+    s, t = tuple(pts[0]), tuple(pts[1])
+    exact = polyplan.VisibilityGraph(pmap).query(s, t).length
+    lengths = []
+    for c in (lo, hi):
+        res = ClearancePlanner(pmap, clearance=c).query(s, t)
+        if not res.ok:
+            lengths.append(math.inf)
+            continue
+        assert_path_valid(pmap, res, s, t)
+        assert segment_clearance(pmap, res.path).min() >= c - 1e-9
+        assert res.stats.extra["exact_length"] >= exact - 1e-9
+        assert res.length >= res.stats.extra["exact_length"] - 1e-9
+        lengths.append(res.stats.extra["exact_length"])
+    assert lengths[0] <= lengths[1] + 1e-9
