@@ -15,10 +15,13 @@ Examples
 from __future__ import annotations
 
 from . import datasets, goal_field, roadmap
+from .cell_decomposition import CellDecomposition
 from .clearance import ClearancePlanner
 from .errors import InvalidMapError, InvalidQueryError, NoPathError, PolyplanError
+from .funnel import Funnel
 from .goal_field import GoalField
 from .minimal_construct import MinimalConstruct
+from .navmesh import NavMesh
 from .plotting import plot
 from .polygon_map import EPS, PolygonMap
 from .random_world import random_world
@@ -33,11 +36,14 @@ __all__ = [
     "EPS",
     "PLANNERS",
     "BuildStats",
+    "CellDecomposition",
     "ClearancePlanner",
+    "Funnel",
     "GoalField",
     "InvalidMapError",
     "InvalidQueryError",
     "MinimalConstruct",
+    "NavMesh",
     "NoPathError",
     "PlanResult",
     "Planner",
