@@ -64,7 +64,7 @@ from scipy.spatial import cKDTree
 
 from .errors import InvalidQueryError
 from .polygon_map import PolygonMap
-from .registry import register
+from .registry import check_budget, register
 from .result import BuildStats, PlanResult, SearchStats, Status
 from .roadmap import Overlay, RoadmapArrays, search
 from .visibility_graph import VisibilityGraph
@@ -672,13 +672,7 @@ class ClearancePlanner:
             positive integer.
         """
         t0 = time.perf_counter()
-        if max_expansions is not None and (
-            isinstance(max_expansions, bool)
-            or not isinstance(max_expansions, int | np.integer) or max_expansions < 1
-        ):
-            raise InvalidQueryError(
-                f"max_expansions must be a positive integer or None, got {max_expansions!r}"
-            )
+        check_budget(max_expansions)
         s = self.pmap.check_point(start, "start")
         t = self.pmap.check_point(goal, "goal")
         fb = {"voronoi_fallback": False} if self.narrow == "voronoi" else {}

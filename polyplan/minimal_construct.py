@@ -40,7 +40,7 @@ import numpy as np
 
 from .errors import InvalidQueryError
 from .polygon_map import PolygonMap
-from .registry import register
+from .registry import check_budget, register
 from .result import BuildStats, PlanResult, SearchStats, Status
 from .segment_index import first_blocking_edge
 from .visibility_graph import _tangent_at
@@ -332,16 +332,9 @@ class MinimalConstruct:
             positive integer.
         """
         t0 = time.perf_counter()
-        if max_expansions is not None and (
-            isinstance(max_expansions, bool)
-            or not isinstance(max_expansions, int | np.integer) or max_expansions < 1
-        ):
-            raise InvalidQueryError(
-                f"max_expansions must be a positive integer or None, got {max_expansions!r}"
-            )
+        budget = check_budget(max_expansions)
         s = self.pmap.check_point(start, "start")
         t = self.pmap.check_point(goal, "goal")
-        budget = -1 if max_expansions is None else int(max_expansions)
         status, px, py, c = _search(float(s[0]), float(s[1]), float(t[0]), float(t[1]),
                                     *self._kernel_args, budget)
         expansions, generated, tests, rings, nodes, edges, blocked, reparented = (
