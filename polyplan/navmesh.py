@@ -551,7 +551,9 @@ class NavMesh:
                 d = cs[(i + 1) % len(cs)]
                 if len(cs) == 1 or not self._share_edge_at(c, d, k):
                     ring.append(-1)
-            lines.append(" ".join(map(str, [f"{v[k, 0]!r}", f"{v[k, 1]!r}", len(ring), *ring])))
+            # repr of a Python float round-trips exactly (a numpy scalar's repr does not parse).
+            x, y = repr(float(v[k, 0])), repr(float(v[k, 1]))
+            lines.append(" ".join(map(str, [x, y, len(ring), *ring])))
         for c, cell in enumerate(self.cells):
             nb = self.neighbours[c].tolist()
             p = nb[-1:] + nb[:-1]
