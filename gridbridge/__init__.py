@@ -37,13 +37,22 @@ from .lazy_theta_star import LazyThetaStar
 from .line_of_sight import bresenham, line_of_sight, line_of_sight_many, supercover
 from .lpa_star import LPAStar
 from .moves import MovementRule
+from .navigate import MapChange, Navigation, animate, navigate
 from .rasterize import rasterize
+from .realtime import LRTAStar, RealTimeRun, RTAAStar
 from .simplify import simplify
 from .theta_star import ThetaStar
 from .vectorize import vectorize
 from .wavefront import Wavefront
 
 __all__ = [
+    "navigate",
+    "animate",
+    "RealTimeRun",
+    "RTAAStar",
+    "Navigation",
+    "MapChange",
+    "LRTAStar",
     "JPS",
     "PLANNERS",
     "AStar",
