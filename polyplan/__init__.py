@@ -23,6 +23,7 @@ from .goal_field import GoalField
 from .minimal_construct import MinimalConstruct
 from .navmesh import NavMesh
 from .plotting import plot
+from .polyanya import Polyanya
 from .polygon_map import EPS, PolygonMap
 from .random_world import random_world
 from .registry import PLANNERS, Planner, register, shortest_path
@@ -46,6 +47,7 @@ __all__ = [
     "NavMesh",
     "NoPathError",
     "PlanResult",
+    "Polyanya",
     "Planner",
     "PolygonMap",
     "PolyplanError",
