@@ -27,7 +27,7 @@ import numpy as np
 from .errors import InvalidQueryError
 from .navmesh import NavMesh
 from .polygon_map import PolygonMap
-from .registry import check_budget, register
+from .registry import check_budget, check_map, register
 from .result import BuildStats, PlanResult, SearchStats, Status
 from .roadmap import Overlay, RoadmapArrays, make_roadmap, search
 
@@ -173,10 +173,7 @@ class CellDecomposition:
     incremental: ClassVar[bool] = False
 
     def __init__(self, pmap: PolygonMap, *, kind: str = "trapezoidal") -> None:
-        if not isinstance(pmap, PolygonMap):
-            raise InvalidQueryError(
-                f"pmap must be a polyplan.PolygonMap, got {type(pmap).__name__}"
-            )
+        check_map(pmap)
         if kind not in KINDS:
             raise InvalidQueryError(f"kind must be one of {KINDS}, got {kind!r}")
         t0 = time.perf_counter()

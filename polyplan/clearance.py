@@ -64,7 +64,7 @@ from scipy.spatial import cKDTree
 
 from .errors import InvalidQueryError
 from .polygon_map import PolygonMap
-from .registry import check_budget, register
+from .registry import check_budget, check_map, register
 from .result import BuildStats, PlanResult, SearchStats, Status
 from .roadmap import Overlay, RoadmapArrays, search
 from .visibility_graph import VisibilityGraph
@@ -299,10 +299,7 @@ class ClearancePlanner:
 
     def __init__(self, pmap: PolygonMap, *, clearance: float | None = None,
                  narrow: str = "block") -> None:
-        if not isinstance(pmap, PolygonMap):
-            raise InvalidQueryError(
-                f"pmap must be a polyplan.PolygonMap, got {type(pmap).__name__}"
-            )
+        check_map(pmap)
         if narrow not in NARROW_POLICIES:
             raise InvalidQueryError(
                 f"narrow must be one of {NARROW_POLICIES}, got {narrow!r}"

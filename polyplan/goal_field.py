@@ -37,7 +37,7 @@ from shapely.geometry import MultiPolygon, Polygon
 
 from .errors import InvalidQueryError
 from .polygon_map import PolygonMap
-from .registry import check_budget, register
+from .registry import check_budget, check_map, register
 from .result import BuildStats, PlanResult, SearchStats, Status
 from .roadmap import Overlay, RoadmapArrays, distances_from
 from .segment_index import segment_blocked
@@ -281,10 +281,7 @@ class GoalField:
     incremental: ClassVar[bool] = False
 
     def __init__(self, pmap: PolygonMap, *, cache_size: int = 16) -> None:
-        if not isinstance(pmap, PolygonMap):
-            raise InvalidQueryError(
-                f"pmap must be a polyplan.PolygonMap, got {type(pmap).__name__}"
-            )
+        check_map(pmap)
         if isinstance(cache_size, bool) or not isinstance(cache_size, int | np.integer) \
                 or cache_size < 1:
             raise InvalidQueryError(

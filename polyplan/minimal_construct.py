@@ -38,9 +38,8 @@ from typing import Any, ClassVar
 import numba as nb
 import numpy as np
 
-from .errors import InvalidQueryError
 from .polygon_map import PolygonMap
-from .registry import check_budget, register
+from .registry import check_budget, check_map, register
 from .result import BuildStats, PlanResult, SearchStats, Status
 from .segment_index import first_blocking_edge
 from .visibility_graph import _tangent_at
@@ -275,10 +274,7 @@ class MinimalConstruct:
     incremental: ClassVar[bool] = False
 
     def __init__(self, pmap: PolygonMap) -> None:
-        if not isinstance(pmap, PolygonMap):
-            raise InvalidQueryError(
-                f"pmap must be a polyplan.PolygonMap, got {type(pmap).__name__}"
-            )
+        check_map(pmap)
         t0 = time.perf_counter()
         self.pmap = pmap
         idx = pmap.segment_index

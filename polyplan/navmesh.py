@@ -24,6 +24,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
+from .errors import InvalidQueryError
 from .polygon_map import EPS, PolygonMap
 
 __all__ = ["NavMesh"]
@@ -253,6 +254,18 @@ class NavMesh:
                     raise ValueError(f"adjacency of cells {ci} and {d} is not symmetric")
 
     # -- constructors ---------------------------------------------------------------------
+
+    @classmethod
+    def for_planner(cls, pmap: PolygonMap, mesh: NavMesh | None) -> NavMesh:
+        """The mesh a mesh-based planner runs on: ``mesh`` itself, checked, or by default the
+        merged constrained Delaunay triangulation of ``pmap``."""
+        if mesh is None:
+            return cls.merged(cls.triangulated(pmap))
+        if not isinstance(mesh, NavMesh):
+            raise InvalidQueryError(
+                f"mesh must be a polyplan.NavMesh or None, got {type(mesh).__name__}"
+            )
+        return mesh
 
     @classmethod
     def triangulated(cls, pmap: PolygonMap) -> NavMesh:

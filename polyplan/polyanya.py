@@ -35,7 +35,7 @@ import numpy as np
 from .errors import InvalidQueryError
 from .navmesh import NavMesh
 from .polygon_map import PolygonMap
-from .registry import check_budget, register
+from .registry import check_budget, check_map, register
 from .result import BuildStats, PlanResult, SearchStats, Status
 
 __all__ = ["Polyanya"]
@@ -328,17 +328,10 @@ class Polyanya:
     incremental: ClassVar[bool] = False
 
     def __init__(self, pmap: PolygonMap, *, mesh: NavMesh | None = None) -> None:
-        if not isinstance(pmap, PolygonMap):
-            raise InvalidQueryError(
-                f"pmap must be a polyplan.PolygonMap, got {type(pmap).__name__}"
-            )
-        if mesh is not None and not isinstance(mesh, NavMesh):
-            raise InvalidQueryError(
-                f"mesh must be a polyplan.NavMesh or None, got {type(mesh).__name__}"
-            )
+        check_map(pmap)
         t0 = time.perf_counter()
         self.pmap = pmap
-        self.mesh = NavMesh.merged(NavMesh.triangulated(pmap)) if mesh is None else mesh
+        self.mesh = NavMesh.for_planner(pmap, mesh)
         m = self.mesh
         vxy = [(float(x), float(y)) for x, y in m.vertices.tolist()]
         self._cell_ids = [c.tolist() for c in m.cells]

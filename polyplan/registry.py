@@ -10,7 +10,8 @@ from .errors import InvalidQueryError
 from .polygon_map import PolygonMap
 from .result import BuildStats, PlanResult
 
-__all__ = ["Planner", "PLANNERS", "register", "register_in", "check_budget", "shortest_path"]
+__all__ = ["Planner", "PLANNERS", "register", "register_in", "check_budget", "check_map",
+           "shortest_path"]
 
 
 @runtime_checkable
@@ -55,6 +56,16 @@ def register_in(registry: dict[str, type], cls: type) -> type:
 def register(cls: type) -> type:
     """Class decorator: add a planner class to :data:`PLANNERS` under ``cls.name``."""
     return register_in(PLANNERS, cls)
+
+
+def check_map(pmap: Any) -> PolygonMap:
+    """Raise :class:`InvalidQueryError` unless ``pmap`` is a :class:`PolygonMap`."""
+    if not isinstance(pmap, PolygonMap):
+        raise InvalidQueryError(
+            f"pmap must be a polyplan.PolygonMap, got {type(pmap).__name__}; build one with "
+            "PolygonMap(boundary, obstacles) or polyplan.datasets.load(name)"
+        )
+    return pmap
 
 
 def check_budget(max_expansions: Any) -> int:
@@ -111,11 +122,7 @@ def shortest_path(
         raise InvalidQueryError(
             f"unknown planner {planner!r}; choose one of {sorted(PLANNERS)}"
         )
-    if not isinstance(pmap, PolygonMap):
-        raise InvalidQueryError(
-            f"pmap must be a polyplan.PolygonMap, got {type(pmap).__name__}; build one with "
-            "PolygonMap(boundary, obstacles) or polyplan.datasets.load(name)"
-        )
+    check_map(pmap)
     if robot_radius:
         pmap = pmap.inflate(robot_radius)
     return PLANNERS[planner](pmap).query(start, goal)

@@ -30,7 +30,7 @@ import numpy as np
 
 from .errors import InvalidQueryError
 from .polygon_map import PolygonMap
-from .registry import check_budget, register
+from .registry import check_budget, check_map, register
 from .result import BuildStats, PlanResult, SearchStats, Status
 from .roadmap import Overlay, RoadmapArrays, make_roadmap, search
 from .segment_index import segment_blocked
@@ -139,10 +139,7 @@ class VisibilityGraph:
     incremental: ClassVar[bool] = False
 
     def __init__(self, pmap: PolygonMap, *, reduced: bool = True) -> None:
-        if not isinstance(pmap, PolygonMap):
-            raise InvalidQueryError(
-                f"pmap must be a polyplan.PolygonMap, got {type(pmap).__name__}"
-            )
+        check_map(pmap)
         if not isinstance(reduced, bool | np.bool_):
             raise InvalidQueryError(f"reduced must be True or False, got {reduced!r}")
         t0 = time.perf_counter()

@@ -65,7 +65,7 @@ from scipy.spatial import QhullError, Voronoi, cKDTree
 
 from .errors import InvalidQueryError
 from .polygon_map import PolygonMap
-from .registry import check_budget, register
+from .registry import check_budget, check_map, register
 from .result import BuildStats, PlanResult, SearchStats, Status
 from .roadmap import Overlay, RoadmapArrays, make_roadmap, search
 
@@ -364,10 +364,7 @@ class VoronoiRoadmap:
     incremental: ClassVar[bool] = False
 
     def __init__(self, pmap: PolygonMap, *, resolution: float | None = None) -> None:
-        if not isinstance(pmap, PolygonMap):
-            raise InvalidQueryError(
-                f"pmap must be a polyplan.PolygonMap, got {type(pmap).__name__}"
-            )
+        check_map(pmap)
         res = _check_resolution(resolution)
         t0 = time.perf_counter()
         self.pmap = pmap
