@@ -49,6 +49,11 @@ def _bench_dir() -> Path:
     return Path(__file__).resolve().parents[2] / "shared" / "benchmarks"
 
 
+def _result_cost(res):
+    """(cost, seconds) of a gridbridge result, timed by the planner itself."""
+    return res.cost, res.stats.time_s
+
+
 def _timed(fn, *args):
     t0 = time.perf_counter()
     out = fn(*args)
@@ -123,32 +128,43 @@ def run_map(name: str, n_queries: int, n_slow: int, seed: int) -> list[dict]:
     queries = [scens[i] for i in sorted(pick)]
     tol = lambda L: 1e-6 + 3e-10 * L  # noqa: E731  (README tolerance, 8-decimal scens)
 
-    rows = []
-    ours = {}
+    # The planners take turns query by query, so a burst of load on this shared machine
+    # slows all of them alike instead of one planner's whole series.
+    runners = {}
     for cls in (gridbridge.AStar, gridbridge.JPS):
         planner = cls(grid)
-        times, bad = [], 0
-        for sc in queries:
-            res = planner.query(sc.start_point, sc.goal_point)
-            times.append(res.stats.time_s)
-            bad += abs(res.cost - sc.optimal_length) > tol(sc.optimal_length)
-        ours[cls.name] = statistics.median(times)
-        rows.append({"map": name, "planner": f"gridbridge {cls.__name__}",
-                     "median_ms": 1e3 * ours[cls.name], "queries": len(queries), "wrong": bad})
-    for peer_cls, count in ((W9AStar, len(queries)), (PythonPathfindingAStar, n_slow)):
-        try:
-            peer = peer_cls(grid)
-        except ImportError:
-            rows.append({"map": name, "planner": peer_cls.name, "skipped": "not installed"})
-            continue
-        times, bad = [], 0
-        for sc in queries[:count]:
-            cost, dt = _timed(peer.query, sc.start_cell, sc.goal_cell)
-            times.append(dt)
-            bad += abs(cost - sc.optimal_length) > tol(sc.optimal_length)
-        rows.append({"map": name, "planner": peer_cls.name,
-                     "median_ms": 1e3 * statistics.median(times), "queries": count,
-                     "wrong": bad})
+        runners[f"gridbridge {cls.__name__}"] = (
+            lambda sc, p=planner: _result_cost(p.query(sc.start_point, sc.goal_point)))
+    try:
+        w9 = W9AStar(grid)
+        runners[W9AStar.name] = lambda sc: _timed(w9.query, sc.start_cell, sc.goal_cell)
+    except ImportError:
+        w9 = None
+    times = {label: [] for label in runners}
+    bad = dict.fromkeys(runners, 0)
+    for sc in queries:
+        for label, run in runners.items():
+            cost, dt = run(sc)
+            times[label].append(dt)
+            bad[label] += abs(cost - sc.optimal_length) > tol(sc.optimal_length)
+    rows = [{"map": name, "planner": planner, "median_ms": 1e3 * statistics.median(t),
+             "queries": len(t), "wrong": bad[planner]} for planner, t in times.items()]
+    if w9 is None:
+        rows.append({"map": name, "planner": W9AStar.name, "skipped": "not installed"})
+    try:
+        slow = PythonPathfindingAStar(grid)
+    except ImportError:
+        rows.append({"map": name, "planner": PythonPathfindingAStar.name,
+                     "skipped": "not installed"})
+    else:
+        t_slow, bad_slow = [], 0
+        for sc in queries[:n_slow]:
+            cost, dt = _timed(slow.query, sc.start_cell, sc.goal_cell)
+            t_slow.append(dt)
+            bad_slow += abs(cost - sc.optimal_length) > tol(sc.optimal_length)
+        rows.append({"map": name, "planner": PythonPathfindingAStar.name,
+                     "median_ms": 1e3 * statistics.median(t_slow), "queries": len(t_slow),
+                     "wrong": bad_slow})
 
     # Full cost-to-goal fields, a few goals: our two-pass sweep against csgraph's Dijkstra.
     graph = grid_graph(grid)

@@ -5,20 +5,29 @@ sequential distance transforms) computes the cost to the goal from every cell wi
 raster passes over the grid: a forward pass (rows top to bottom, columns left to right)
 where each free cell takes the minimum of its own value and ``cost + value`` of the
 neighbours already visited in that order (left, and the three cells of the row before),
-then a backward pass in the opposite order with the mirrored mask. Obstacles make the
-propagation turn, so the pair of passes is repeated until a pass changes nothing; the field
-is then the exact fixed point of ``d(u) = min over allowed steps (c(u, v) + d(v))``, i.e.
-the geodesic cost under the movement rule (straight 1, diagonal sqrt(2), the corner policy
-of :class:`~gridbridge.moves.MovementRule`). This is not the Euclidean distance transform of
+then a backward pass in the opposite order with the mirrored mask. As in Danielsson's
+sequential transforms, each row is also scanned back the other way (reading only the
+neighbour on the other side) before the pass moves on, so a pass carries values along a
+row in both directions. Obstacles make the propagation turn, so the pair of passes is
+repeated until a pass changes nothing; the field is then the exact fixed point of
+``d(u) = min over allowed steps (c(u, v) + d(v))``, i.e. the geodesic cost under the
+movement rule (straight 1, diagonal sqrt(2), the corner policy of
+:class:`~gridbridge.moves.MovementRule`). This is not the Euclidean distance transform of
 ``scipy.ndimage``, which measures clearance, not cost to a goal.
+
+A pass relaxes only the cells whose inputs changed since they were last relaxed in that
+direction (see :func:`_sweeps`); the others would keep their values, so the field after
+each pass is the one a scan of every cell gives, at the cost of the cells that move. On the
+512x512 Moving AI maps that makes the full field about as fast as
+``scipy.sparse.csgraph.dijkstra`` on the same graph (``benchmarks/grid_peers.py``).
 
 A path follows steepest descent: from each cell the step that minimises
 ``step cost + field``. At the fixed point that minimum equals the cell's own value, so every
 step lies on an optimal path and the path cost equals the field at the start.
 
-The number of passes grows with how often optimal paths turn back against the raster order,
-so winding maps (mazes) need many; the field is computed once per goal and the last few are
-cached.
+The number of passes grows with how often optimal paths turn back up or down against the
+row order, so winding maps (mazes) need many; the field is computed once per goal and the
+last few are cached.
 """
 
 from __future__ import annotations
@@ -44,8 +53,8 @@ _BACKWARD_8 = np.array([0, 4, 1, 5], np.int64)  # right, down-right, down, down-
 for _dirs in (_FORWARD_4, _BACKWARD_4, _FORWARD_8, _BACKWARD_8):
     _dirs.setflags(write=False)
 
-# Cells per block of the sweeps' skip bookkeeping (see _sweeps).
-_BLOCK = 32
+# Above this many candidates in a row, the first scan walks their span instead of sorting.
+_DENSE = 16
 
 
 @nb.njit(cache=True, inline="always")
@@ -65,85 +74,179 @@ def _relax_cell(field, masks, offsets, costs, dirs, u):
 
 
 @nb.njit(cache=True)
-def _sweeps(masks, cols, offsets, costs, forward, backward, goal, width, max_visits):
+def _sweeps(masks, cols, offsets, costs, forward, backward, goal, max_visits):
     """The cost-to-goal field by alternating raster passes.
 
     Returns ``(field, passes, visits, complete)``: ``visits`` counts cell relaxations; with
-    a budget, ``complete`` is False when the next block of cells would exceed it.
+    a budget, ``complete`` is False when the next relaxation would exceed it.
 
-    Each row is cut into blocks of ``width`` cells. A block is relaxed only if it or a
-    block its mask reads from (left, and the three blocks above; mirrored for the backward
-    pass) changed since this mask last relaxed it: otherwise none of its inputs moved and
-    it cannot change. Skipping such blocks gives exactly the values of the full sweep; late
-    passes on winding maps touch only the few places where the values still move.
+    A forward pass takes the rows top to bottom; each row is scanned left to right with the
+    forward mask (left, and the three cells of the row above), then right to left reading
+    only the right neighbour (Danielsson's row scans). The backward pass mirrors it. After
+    both scans a row is consistent along itself, so a row's cells can only improve when the
+    row the mask reads (above in a forward pass) changed since the row was last scanned in
+    this direction: in the previous pass or earlier in this one. The first scan therefore
+    relaxes only the cells under such changes, continuing along the row while values drop,
+    and the second scan only the cells beside the first scan's changes. The field after
+    every pass equals that of scanning every cell; late passes on winding maps cost only the
+    few cells where the values still move.
     """
     n = masks.shape[0]
     rows = n // cols
-    nb_ = (cols + width - 1) // width
     field = np.full(n, np.inf)
     field[goal] = 0.0
-    movable = np.zeros((rows, nb_), np.int64)
-    for u in range(n):
-        if masks[u] != 0:  # blocked or walled-in cells never change
-            r = u // cols
-            movable[r, (u - r * cols) // width] += 1
-    # Last pass that changed each block; -1 is the goal's initial value, -2 never.
-    changed_at = np.full((rows, nb_), -2, np.int64)
+    # Changed cells of the previous and the current pass, in scan order, with each row's
+    # slice [lo, hi).
+    prev = np.empty(2 * n + 1, np.int64)
+    prev_lo = np.zeros(rows, np.int64)
+    prev_hi = np.zeros(rows, np.int64)
+    cur = np.empty(2 * n + 1, np.int64)
+    cur_lo = np.zeros(rows, np.int64)
+    cur_hi = np.zeros(rows, np.int64)
     gr = goal // cols
-    changed_at[gr, (goal - gr * cols) // width] = -1
+    # Deduplicated by ``mark``, a row never has more candidates than cells.
+    cand = np.empty(cols, np.int64)
+    mark = np.full(n, -1, np.int64)  # last pass a cell was made a candidate
+    # The 8-connected masks also read the diagonal neighbours in the other row.
+    spread = 1 if forward.shape[0] > 2 else 0
+    side_fwd = backward[:1]  # the right neighbour, read by the forward pass's second scan
+    side_bwd = forward[:1]  # the left neighbour
     passes = 0
     visits = 0
     while True:
         p = passes
         fwd = p % 2 == 0
-        # This mask last relaxed every block in pass p - 2, so a change in pass p - 1 or p
-        # means "moved since"; before each mask's first pass every change counts, the
-        # goal's initial value (-1) included.
-        ahead = p - 1 if p >= 2 else -1
-        changed = False
+        dirs = forward if fwd else backward
+        side = side_fwd if fwd else side_bwd
+        step = 1 if fwd else -1  # direction of the first scan along a row
+        ncur = 0
         for i in range(rows):
             r = i if fwd else rows - 1 - i
-            src = r - 1 if fwd else r + 1  # the row the mask reads besides r itself
-            for t in range(nb_):
-                j = t if fwd else nb_ - 1 - t
-                if movable[r, j] == 0:
-                    continue
-                stale = changed_at[r, j] >= ahead
-                side = j - 1 if fwd else j + 1
-                if not stale and 0 <= side < nb_:
-                    stale = changed_at[r, side] >= ahead
-                if not stale and 0 <= src < rows:
-                    for jj in range(max(j - 1, 0), min(j + 2, nb_)):
-                        if changed_at[src, jj] >= ahead:
-                            stale = True
-                            break
-                if not stale:
-                    continue
-                if max_visits >= 0 and visits + movable[r, j] > max_visits:
-                    return field, passes, visits, False
-                visits += movable[r, j]
-                lo = r * cols + j * width
-                hi = min(lo + width, (r + 1) * cols)
-                moved = False
-                if fwd:
-                    for u in range(lo, hi):
-                        if masks[u] != 0 and _relax_cell(field, masks, offsets, costs,
-                                                         forward, u):
-                            moved = True
+            src = r - step  # the other row the mask reads
+            base = r * cols
+            cur_lo[r] = ncur
+            k = 0
+            if p == 0 and r == gr:
+                # The goal's own value is the first change: it spreads along its row here,
+                # and to the next rows through the change list.
+                cur[ncur] = goal
+                ncur += 1
+                c = goal - base + 1
+                if c < cols:
+                    mark[base + c] = p
+                    cand[0] = c
+                    k = 1
+            if 0 <= src < rows:
+                sbase = src * cols
+                for which in range(2):
+                    if which == 0:
+                        lo, hi, lst = prev_lo[src], prev_hi[src], prev
+                    else:
+                        lo, hi, lst = cur_lo[src], cur_hi[src], cur
+                    for t in range(lo, hi):
+                        c0 = lst[t] - sbase
+                        for c in range(max(c0 - spread, 0), min(c0 + spread + 1, cols)):
+                            if mark[base + c] != p:
+                                mark[base + c] = p
+                                cand[k] = c
+                                k += 1
+            if k == 0 and ncur == cur_lo[r]:
+                cur_hi[r] = ncur
+                continue
+            # The first scan, in the pass's direction, visits the candidates in order, and
+            # after a cell whose value dropped the next cell too (its in-row input moved);
+            # that carry comes before every remaining candidate, or is the next one. Few
+            # candidates are sorted; many are found by walking their span and reading
+            # ``mark``, which is cheaper than sorting them.
+            dense = k > _DENSE
+            if dense:
+                first = cols
+                last = -1
+                for a in range(k):
+                    first = min(first, cand[a])
+                    last = max(last, cand[a])
+                if not fwd:
+                    first, last = last, first
+            else:
+                for a in range(1, k):  # insertion sort: k is small
+                    x = cand[a]
+                    b = a - 1
+                    while b >= 0 and cand[b] > x:
+                        cand[b + 1] = cand[b]
+                        b -= 1
+                    cand[b + 1] = x
+                first = last = 0
+            j = 0
+            c = first - step
+            carry = False
+            while True:
+                if carry:
+                    c += step
+                    if not dense and j < k and cand[j if fwd else k - 1 - j] == c:
+                        j += 1
+                elif dense:
+                    c += step
+                    while (last - c) * step >= 0 and mark[base + c] != p:
+                        c += step
+                    if (last - c) * step < 0:
+                        break
+                elif j < k:
+                    c = cand[j if fwd else k - 1 - j]
+                    j += 1
                 else:
-                    for u in range(hi - 1, lo - 1, -1):
-                        if masks[u] != 0 and _relax_cell(field, masks, offsets, costs,
-                                                         backward, u):
-                            moved = True
-                if moved:
-                    changed_at[r, j] = p
-                    changed = True
+                    break
+                if not 0 <= c < cols:
+                    break
+                carry = False
+                u = base + c
+                if masks[u] == 0:
+                    continue
+                if max_visits >= 0 and visits >= max_visits:
+                    return field, passes, visits, False
+                visits += 1
+                if _relax_cell(field, masks, offsets, costs, dirs, u):
+                    cur[ncur] = u
+                    ncur += 1
+                    carry = True
+            # Second scan, backwards along the row: the cells behind the first scan's
+            # changes, continuing while values drop. The relaxation step is written out in
+            # both scans on purpose: a shared helper returning the counters as a tuple made
+            # numba's loop several times slower.
+            first_end = ncur
+            at = cols if fwd else -1  # last cell relaxed, in the second scan's order
+            t = first_end - 1
+            carry = -1
+            while True:
+                if carry >= 0:
+                    c = carry
+                elif t >= cur_lo[r]:
+                    c = cur[t] - base - step
+                    t -= 1
+                    if not 0 <= c < cols or (c - at) * step >= 0:
+                        continue  # off the row, or already passed
+                else:
+                    break
+                carry = -1
+                at = c
+                u = base + c
+                if masks[u] == 0:
+                    continue
+                if max_visits >= 0 and visits >= max_visits:
+                    return field, passes, visits, False
+                visits += 1
+                if _relax_cell(field, masks, offsets, costs, side, u):
+                    cur[ncur] = u
+                    ncur += 1
+                    if 0 <= c - step < cols:
+                        carry = c - step
+            cur_hi[r] = ncur
         passes += 1
-        # A pass leaves every cell no worse than its mask's neighbours; once a pass changes
-        # nothing, the previous pass's guarantee still holds too, so both masks are settled
-        # (from the second pass on).
-        if not changed and passes >= 2:
+        if ncur == 0:
+            # Nothing changed, so no cell has an input that moved: the field is settled.
             return field, passes, visits, True
+        prev, cur = cur, prev
+        prev_lo, cur_lo = cur_lo, prev_lo
+        prev_hi, cur_hi = cur_hi, prev_hi
 
 
 @nb.njit(cache=True)
@@ -245,7 +348,7 @@ class DistanceTransform(GridPlanner):
             m = self._moves
             field, passes, visits, complete = _sweeps(m.masks, m.cols, m.offsets, m.costs,
                                                       self._forward, self._backward, goal,
-                                                      _BLOCK, max_expansions)
+                                                      max_expansions)
             if not complete:
                 # Reported as the whole budget, as for a cached field that needs more.
                 return None, max_expansions, 0

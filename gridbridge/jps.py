@@ -215,12 +215,15 @@ def _jps(masks, cols, offsets, source, target, max_exp):
 
 def _interpolate(jump_cells: np.ndarray) -> np.ndarray:
     """Every cell on the straight and diagonal segments between consecutive jump points."""
-    parts = [jump_cells[:1]]
-    for a, b in zip(jump_cells[:-1], jump_cells[1:]):
-        d = b - a
-        k = int(np.abs(d).max())
-        parts.append(a + np.outer(np.arange(1, k + 1), np.sign(d)))
-    return np.concatenate(parts).astype(np.int64)
+    # Vectorised: a maze path has thousands of jump points, and a Python loop over the
+    # segments would cost several times the search itself.
+    a = jump_cells[:-1]
+    d = np.diff(jump_cells, axis=0)
+    steps = np.abs(d).max(axis=1)
+    seg = np.repeat(np.arange(len(d)), steps)
+    along = np.arange(1, int(steps.sum()) + 1) - np.repeat(np.cumsum(steps) - steps, steps)
+    cells = a[seg] + along[:, None] * np.sign(d)[seg]
+    return np.concatenate([jump_cells[:1], cells]).astype(np.int64)
 
 
 @register

@@ -8,6 +8,7 @@ import pytest
 
 import gridbridge
 import polyplan
+import polyplan.testing
 from gridbridge.compare import ComparisonRow, _nice_resolution, comparison_table, demo_rows
 from polyplan.errors import InvalidQueryError
 

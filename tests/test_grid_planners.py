@@ -488,6 +488,28 @@ def test_distance_transform_needs_repeated_passes_on_a_spiral():
     assert abs(res.cost - AStar(grid).query(s, g).cost) <= TOL
 
 
+@pytest.mark.parametrize("rule", RULES, ids=rule_id)
+def test_distance_transform_on_winding_rooms_equals_dijkstra(rule):
+    # Tall rooms side by side, doors at alternating ends: a path from one side to the other
+    # turns up and down, one pass per turn; late passes change only a few cells per row
+    # (the sweeps relax just those), early ones whole rows.
+    blocked = np.zeros((70, 61), bool)
+    for i, c in enumerate(range(6, 60, 6)):
+        blocked[:, c] = True
+        door = 2 if i % 2 else 66
+        blocked[door:door + 2, c] = False
+    blocked[20:50, 30:33] = True
+    grid = OccupancyGrid(blocked)
+    dt = DistanceTransform(grid, connectivity=rule[0], corner_cutting=rule[1])
+    for g in [(0, 0), (69, 60), (35, 33), (40, 3)]:
+        ours = dt.field(world(grid, g))
+        ref = oracle_field(blocked, rule, g)
+        np.testing.assert_array_equal(np.isinf(ours), np.isinf(ref))
+        fin = np.isfinite(ref)
+        np.testing.assert_allclose(ours[fin], ref[fin], rtol=TOL, atol=TOL)
+    assert dt.query(world(grid, (0, 60)), world(grid, (0, 0))).stats.extra["passes"] > 8
+
+
 def test_field_methods_validate_the_point():
     grid = HANDMADE["one_cell_wall_with_gap"]
     for planner in (DistanceTransform(grid), Wavefront(grid), Dijkstra(grid)):
