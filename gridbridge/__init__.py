@@ -42,10 +42,13 @@ from .rasterize import rasterize
 from .realtime import LRTAStar, RealTimeRun, RTAAStar
 from .simplify import simplify
 from .theta_star import ThetaStar
+from .uninformed_search import BreadthFirst, DepthFirst
 from .vectorize import vectorize
 from .wavefront import Wavefront
 
 __all__ = [
+    "BreadthFirst",
+    "DepthFirst",
     "navigate",
     "animate",
     "RealTimeRun",

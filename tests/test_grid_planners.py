@@ -24,6 +24,7 @@ from gridbridge.astar import AStar
 from gridbridge.dijkstra import Dijkstra
 from gridbridge.distance_transform import DistanceTransform
 from gridbridge.jps import JPS
+from gridbridge.uninformed_search import BreadthFirst, DepthFirst
 from gridbridge.wavefront import Wavefront
 from polyplan.errors import InvalidQueryError
 from polyplan.result import Status, path_length
@@ -40,7 +41,8 @@ OPTIMAL = {
     DistanceTransform: RULES,
     JPS: ((8, False),),
 }
-ALL_PLANNERS = (AStar, Dijkstra, JPS, Wavefront, DistanceTransform)
+ALL_PLANNERS = (AStar, Dijkstra, JPS, Wavefront, DistanceTransform, BreadthFirst,
+                DepthFirst)
 
 _STEPS8 = ((0, 1), (1, 0), (0, -1), (-1, 0), (1, 1), (1, -1), (-1, -1), (-1, 1))
 
@@ -442,6 +444,47 @@ def test_wavefront_hops_equal_bfs(grid_name, rule):
             assert res.cost >= optimal[g][s] - TOL
 
 
+# -- breadth-first and depth-first search ---------------------------------------------------
+
+
+@pytest.mark.parametrize("rule", RULES, ids=rule_id)
+@pytest.mark.parametrize("grid_name", sorted(GRIDS))
+def test_breadth_first_has_the_fewest_steps_and_depth_first_a_valid_path(grid_name, rule):
+    grid = GRIDS[grid_name]
+    bfs = BreadthFirst(grid, connectivity=rule[0], corner_cutting=rule[1])
+    dfs = DepthFirst(grid, connectivity=rule[0], corner_cutting=rule[1])
+    for s, g in pairs(grid, 10, seed=4):
+        hops = oracle_field(grid.blocked, rule, g, unweighted=True)[s]
+        cost = oracle_field(grid.blocked, rule, g)[s] * grid.resolution
+        for res in (bfs.query(world(grid, s), world(grid, g)),
+                    dfs.query(world(grid, s), world(grid, g))):
+            if math.isinf(hops):
+                assert res.status is Status.NO_PATH
+                continue
+            assert_valid(res, grid, rule, world(grid, s), world(grid, g))
+            assert len(np.unique(res.cells, axis=0)) == len(res.cells)  # no cell twice
+            assert res.stats.extra["steps"] == len(res.cells) - 1 >= hops
+            assert res.cost >= cost - TOL * max(1.0, cost)
+            assert res.stats.expansions == len(res.visited)
+        if math.isfinite(hops):
+            res = bfs.query(world(grid, s), world(grid, g))
+            assert res.stats.extra["steps"] == hops
+            if rule[0] == 4:
+                assert abs(res.cost - cost) <= TOL * max(1.0, cost)
+
+
+def test_depth_first_wanders_where_breadth_first_goes_straight():
+    grid = GRIDS["random_64x64_0.1_10"]
+    bfs, dfs = BreadthFirst(grid), DepthFirst(grid)
+    longer = 0
+    for s, g in pairs(grid, 20, seed=6):
+        b = bfs.query(world(grid, s), world(grid, g))
+        d = dfs.query(world(grid, s), world(grid, g))
+        if b.ok:
+            longer += d.cost > 1.5 * b.cost + TOL
+    assert longer > 10
+
+
 def test_wavefront_is_not_flagged_optimal_and_can_be_longer():
     assert Wavefront.optimal is False
     # Fewest hops are not shortest with diagonals: somewhere on a random grid the hop-count
@@ -583,7 +626,8 @@ def test_bad_input_is_rejected():
 def test_registry_and_flags():
     expect = {"astar": (AStar, True), "dijkstra": (Dijkstra, True), "jps": (JPS, True),
               "wavefront": (Wavefront, False),
-              "distance_transform": (DistanceTransform, True)}
+              "distance_transform": (DistanceTransform, True), "bfs": (BreadthFirst, False),
+              "dfs": (DepthFirst, False)}
     for name, (cls, optimal) in expect.items():
         assert PLANNERS[name] is cls
         assert cls.name == name and cls.optimal is optimal
