@@ -455,7 +455,11 @@ class ClearancePlanner:
             & self._in_range(cj, self._rel_angle(cj, pb))
         ci, cj, pa, pb = ci[ok], cj[ok], pa[ok], pb[ok]
         tested = len(ci)
-        ok = self._clear(pa, pb)
+        # A tangent that leaves free space cannot keep the clearance. The map's compiled
+        # segment test rejects most tangents of a cluttered map cheaply; the exact distance
+        # query (GEOS, far slower per segment) then only sees the ones that stay free.
+        ok = self.pmap.segments_free(pa, pb)
+        ok[ok] = self._clear(pa[ok], pb[ok])
         # Far from every edge, a segment lies wholly inside or wholly outside free space.
         ok[ok] = self.pmap.contains(pa[ok])
         return (ci[ok], cj[ok], pa[ok], pb[ok]), tested
