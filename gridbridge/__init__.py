@@ -31,7 +31,7 @@ from .formats import (
     write_ros,
 )
 from .grid import OccupancyGrid
-from .grid_planner import PLANNERS, CellPlan, GridPlanner, GridPlanResult, register
+from .grid_planner import PLANNERS, CellPlan, FieldPlanner, GridPlanner, GridPlanResult, register
 from .jps import JPS
 from .lazy_theta_star import LazyThetaStar
 from .line_of_sight import bresenham, line_of_sight, line_of_sight_many, supercover
@@ -60,6 +60,7 @@ __all__ = [
     "PLANNERS",
     "AStar",
     "CellPlan",
+    "FieldPlanner",
     "ComparisonRow",
     "DStarLite",
     "Dijkstra",

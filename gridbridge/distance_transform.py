@@ -39,8 +39,8 @@ import numpy as np
 
 from polyplan.result import Status
 
-from .grid_planner import CellPlan, GridPlanner, register
-from .search_kernels import GoalCache, MoveTable, check_cache_size, flat_to_cells
+from .grid_planner import CellPlan, FieldPlanner, register
+from .search_kernels import flat_to_cells
 
 __all__ = ["DistanceTransform"]
 
@@ -282,7 +282,7 @@ def _steepest_descent(masks, offsets, costs, field, start, goal):
 
 
 @register
-class DistanceTransform(GridPlanner):
+class DistanceTransform(FieldPlanner):
     """Distance-transform planner: the exact cost-to-goal field by raster sweeps, then
     steepest descent.
 
@@ -329,47 +329,29 @@ class DistanceTransform(GridPlanner):
     any_angle: ClassVar[bool] = False
     incremental: ClassVar[bool] = False
 
-    def __init__(self, grid: Any, *, connectivity: int = 8, corner_cutting: bool = False,
-                 cache_size: int = 8) -> None:
-        self._fields = GoalCache(check_cache_size(cache_size))
-        super().__init__(grid, connectivity=connectivity, corner_cutting=corner_cutting)
-
     def _build(self) -> None:
-        self._moves = MoveTable(self.grid.blocked, self.rule)
+        super()._build()
         eight = self.rule.connectivity == 8
         self._forward = _FORWARD_8 if eight else _FORWARD_4
         self._backward = _BACKWARD_8 if eight else _BACKWARD_4
 
-    def _field(self, goal: int, max_expansions: int) -> tuple[np.ndarray | None, int, int]:
-        """``(field in cells, relaxations, passes)``; the field is None when the sweeps need
-        more than the budget."""
-        entry = self._fields.get(goal)
-        if entry is None:
-            m = self._moves
-            field, passes, visits, complete = _sweeps(m.masks, m.cols, m.offsets, m.costs,
-                                                      self._forward, self._backward, goal,
-                                                      max_expansions)
-            if not complete:
-                # Reported as the whole budget, as for a cached field that needs more.
-                return None, max_expansions, 0
-            field.setflags(write=False)
-            entry = (field, int(visits), int(passes))
-            self._fields.put(goal, entry)
-        field, visits, passes = entry
-        if 0 <= max_expansions < visits:
-            return None, max_expansions, 0
-        return field, visits, passes
+    def _compute_field(self, goal: int, max_expansions: int
+                       ) -> tuple[np.ndarray | None, int, dict[str, Any]]:
+        m = self._moves
+        field, passes, visits, complete = _sweeps(m.masks, m.cols, m.offsets, m.costs,
+                                                  self._forward, self._backward, goal,
+                                                  max_expansions)
+        return (field if complete else None), int(visits), {"passes": int(passes)}
 
     def _plan(self, start: tuple[int, int], goal: tuple[int, int],
               max_expansions: int) -> CellPlan:
         m = self._moves
         cols = m.cols
         g = goal[0] * cols + goal[1]
-        field, visits, passes = self._field(g, max_expansions)
+        field, visits, extra = self._goal_field(g, max_expansions)
         if field is None:
             return CellPlan(Status.BUDGET_EXHAUSTED, np.empty((0, 2), np.int64), np.inf,
                             visits, 0)
-        extra = {"passes": passes}
         visited = flat_to_cells(np.flatnonzero(np.isfinite(field)), cols)
         s = start[0] * cols + start[1]
         if not np.isfinite(field[s]):
@@ -398,6 +380,5 @@ class DistanceTransform(GridPlanner):
         InvalidQueryError
             When ``goal`` lies outside the grid or in a blocked cell.
         """
-        _, (r, c) = self.grid.check_point(goal, "goal")
-        field, _, _ = self._field(r * self._moves.cols + c, -1)
+        field, _, _ = self._goal_field(self._goal_index(goal), -1)
         return field.reshape(self.grid.shape) * self.grid.resolution

@@ -22,8 +22,9 @@ from polyplan.result import BuildStats, PlanResult, SearchStats, Status, path_le
 
 from .grid import OccupancyGrid
 from .moves import MovementRule
+from .search_kernels import GoalCache, MoveTable, check_cache_size
 
-__all__ = ["GridPlanResult", "GridPlanner", "CellPlan", "PLANNERS", "register"]
+__all__ = ["GridPlanResult", "GridPlanner", "FieldPlanner", "CellPlan", "PLANNERS", "register"]
 
 #: Registry name -> grid planner class. Every class is constructed as ``cls(grid)``.
 PLANNERS: dict[str, type] = {}
@@ -165,3 +166,50 @@ class GridPlanner:
         return GridPlanResult(Status.SOLVED, path, path_length(path), self.name, stats,
                               cells=cells, visited=visited,
                               cost=float(plan.cost) * self.grid.resolution)
+
+
+class FieldPlanner(GridPlanner):
+    """Base of the planners that compute a field over the whole grid per goal (wavefront,
+    distance transform) and answer every start from it.
+
+    The last ``cache_size`` goals' fields are kept (least recently used dropped; 0 keeps
+    none). A query never changes a field, so a cached answer is the answer a fresh planner
+    would give; budgets are checked against the work the field took, cached or not.
+    Subclasses implement :meth:`_compute_field`.
+    """
+
+    def __init__(self, grid: OccupancyGrid, *, connectivity: int = 8,
+                 corner_cutting: bool = False, cache_size: int = 8) -> None:
+        self._fields = GoalCache(check_cache_size(cache_size))
+        super().__init__(grid, connectivity=connectivity, corner_cutting=corner_cutting)
+
+    def _build(self) -> None:
+        self._moves = MoveTable(self.grid.blocked, self.rule)
+
+    def _compute_field(self, goal: int, max_expansions: int
+                       ) -> tuple[np.ndarray | None, int, dict[str, Any]]:
+        """``(field over flat cells, work, extra)`` for flat goal cell ``goal``; the field
+        is None when the work would exceed ``max_expansions`` (-1: no budget)."""
+        raise NotImplementedError
+
+    def _goal_field(self, goal: int, max_expansions: int
+                    ) -> tuple[np.ndarray | None, int, dict[str, Any]]:
+        """:meth:`_compute_field` through the cache; a field that took more work than the
+        budget is ``(None, budget, {})``."""
+        entry = self._fields.get(goal)
+        if entry is None:
+            field, work, extra = self._compute_field(goal, max_expansions)
+            if field is None:
+                return None, max_expansions, {}
+            field.setflags(write=False)
+            entry = (field, int(work), extra)
+            self._fields.put(goal, entry)
+        field, work, extra = entry
+        if 0 <= max_expansions < work:
+            return None, max_expansions, {}
+        return field, work, dict(extra)
+
+    def _goal_index(self, goal: Any) -> int:
+        """The flat cell of a world point, checked like a query's goal."""
+        _, (r, c) = self.grid.check_point(goal, "goal")
+        return r * self._moves.cols + c

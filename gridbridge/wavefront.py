@@ -24,8 +24,8 @@ import numpy as np
 
 from polyplan.result import Status
 
-from .grid_planner import CellPlan, GridPlanner, register
-from .search_kernels import GoalCache, MoveTable, check_cache_size, flat_to_cells
+from .grid_planner import CellPlan, FieldPlanner, register
+from .search_kernels import flat_to_cells
 
 __all__ = ["Wavefront"]
 
@@ -81,7 +81,7 @@ def _descend(masks, offsets, costs, hops, start):
 
 
 @register
-class Wavefront(GridPlanner):
+class Wavefront(FieldPlanner):
     """Wavefront (NF1) planner: breadth-first hop counts from the goal, descent from the start.
 
     Parameters
@@ -127,36 +127,17 @@ class Wavefront(GridPlanner):
     any_angle: ClassVar[bool] = False
     incremental: ClassVar[bool] = False
 
-    def __init__(self, grid: Any, *, connectivity: int = 8, corner_cutting: bool = False,
-                 cache_size: int = 8) -> None:
-        self._fields = GoalCache(check_cache_size(cache_size))
-        super().__init__(grid, connectivity=connectivity, corner_cutting=corner_cutting)
-
-    def _build(self) -> None:
-        self._moves = MoveTable(self.grid.blocked, self.rule)
-
-    def _hops(self, goal: int, max_expansions: int) -> tuple[np.ndarray | None, int]:
-        """The goal's hop field and its flood size, or ``(None, budget)`` when the flood
-        needs more than the budget."""
-        entry = self._fields.get(goal)
-        if entry is None:
-            m = self._moves
-            hops, popped, complete = _flood(m.masks, m.offsets, goal, max_expansions)
-            if not complete:
-                return None, int(popped)
-            hops.setflags(write=False)
-            entry = (hops, int(popped))
-            self._fields.put(goal, entry)
-        hops, popped = entry
-        if 0 <= max_expansions < popped:
-            return None, max_expansions
-        return hops, popped
+    def _compute_field(self, goal: int, max_expansions: int
+                       ) -> tuple[np.ndarray | None, int, dict[str, Any]]:
+        m = self._moves
+        hops, popped, complete = _flood(m.masks, m.offsets, goal, max_expansions)
+        return (hops if complete else None), int(popped), {}
 
     def _plan(self, start: tuple[int, int], goal: tuple[int, int],
               max_expansions: int) -> CellPlan:
         m = self._moves
         cols = m.cols
-        hops, popped = self._hops(goal[0] * cols + goal[1], max_expansions)
+        hops, popped, _ = self._goal_field(goal[0] * cols + goal[1], max_expansions)
         if hops is None:
             return CellPlan(Status.BUDGET_EXHAUSTED, np.empty((0, 2), np.int64), np.inf,
                             popped, popped)
@@ -188,8 +169,7 @@ class Wavefront(GridPlanner):
         InvalidQueryError
             When ``goal`` lies outside the grid or in a blocked cell.
         """
-        _, (r, c) = self.grid.check_point(goal, "goal")
-        hops, _ = self._hops(r * self._moves.cols + c, -1)
+        hops, _, _ = self._goal_field(self._goal_index(goal), -1)
         out = hops.astype(np.float64)
         out[hops < 0] = np.inf
         return out.reshape(self.grid.shape)
