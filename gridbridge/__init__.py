@@ -10,7 +10,7 @@ Examples
 >>> grid = gridbridge.rasterize(polyplan.datasets.load("office"), 0.2)
 >>> res = gridbridge.AStar(grid).query((2.0, 2.0), (27.0, 17.0))
 >>> res.status, sorted(gridbridge.PLANNERS)[:3]
-(<Status.SOLVED: 'solved'>, ['astar', 'dijkstra', 'distance_transform'])
+(<Status.SOLVED: 'solved'>, ['astar', 'bfs', 'dfs'])
 """
 
 from __future__ import annotations
