@@ -18,17 +18,22 @@ to the visibility graph's shortest length (1.0 = optimal). Issue targets: ``funn
 ``cell_decomposition`` median queries under 1 ms on ``cluttered``.
 
 Part 2, the Polyanya mesh ``aurora.mesh`` (34,707 vertices, from the shared benchmark data;
-skipped with a message if absent): ``NavMesh.from_polyanya`` load time, ``mesh.to_pmap()``
-time, ``Funnel(pmap, mesh=mesh)`` (and ``Polyanya``, when present) build and median query
-over ``aurora.scen`` start/goal points (the mesh and the scenarios share the grid's x/y
-frame). A ``VisibilityGraph`` on ``mesh.to_pmap()`` is built in a child process and kept
-only if it finishes within ``--vg-timeout`` seconds (else reported as skipped); when built,
-it answers the same queries, giving the length ratios to the shortest length.
+skipped with a message if absent; ``--aurora-mesh aurora-merged.mesh`` for its merged cells):
+``NavMesh.from_polyanya`` load time, ``mesh.to_pmap()`` time, ``Funnel(pmap, mesh=mesh)`` (and
+``Polyanya``, when present) build and median query over a seeded sample of ``aurora.scen``
+start/goal points (taken as given, the integer x/y of the cells, in the grid frame the mesh was
+built in). The scenario lengths are octile grid lengths, an upper bound of the shortest
+any-angle length: the ratio of Polyanya's length to them is printed with the number of queries
+above it (0 expected), and the issue target, Polyanya's median query under 20 ms. A
+``VisibilityGraph`` on ``mesh.to_pmap()`` is built in a child process and kept only if it
+finishes within ``--vg-timeout`` seconds (else reported as skipped); when built, it answers the
+same queries, giving the length ratios to the shortest length.
 
 Run::
 
     python benchmarks/navmesh.py
     python benchmarks/navmesh.py --sizes 50 --queries 20 --no-aurora
+    python benchmarks/navmesh.py --no-maps --aurora-queries 200 --vg-timeout 5
 """
 
 from __future__ import annotations
@@ -196,8 +201,9 @@ def _vg_child(pmap, queries, conn) -> None:
     conn.send(out)
 
 
-def run_aurora(n_queries: int, vg_timeout: float, seed: int) -> None:
-    mesh_path, scen_path = MESH_DIR / "aurora.mesh", MESH_DIR / "aurora.scen"
+def run_aurora(n_queries: int, vg_timeout: float, seed: int,
+               mesh_name: str = "aurora.mesh") -> None:
+    mesh_path, scen_path = MESH_DIR / mesh_name, MESH_DIR / "aurora.scen"
     print(f"\nPolyanya mesh {mesh_path}")
     if not mesh_path.exists() or not scen_path.exists():
         print("  skipped: aurora.mesh / aurora.scen not found (see shared/benchmarks/README.md)")
@@ -219,7 +225,7 @@ def run_aurora(n_queries: int, vg_timeout: float, seed: int) -> None:
         pya, t_pya = _timed(Polyanya, pmap, mesh=mesh)
         print(f"  Polyanya(pmap, mesh):  {t_pya:.2f} s")
     times, octile_ratio, outside, asked, lengths = [], [], 0, [], []
-    pya_times, pya_lengths = [], []
+    pya_times, pya_lengths, pya_octile, pya_exp = [], [], [], []
     for i in pick.tolist():
         s, t = scen[i]
         if (mesh.locate([s, t]) < 0).any():
@@ -229,11 +235,14 @@ def run_aurora(n_queries: int, vg_timeout: float, seed: int) -> None:
         times.append(dt)
         asked.append((s, t))
         lengths.append(r.length)
+        octile = float(lines[i].split("\t")[8])
         if pya is not None:
             r2, dt2 = _timed(pya.query, s, t)
             pya_times.append(dt2)
             pya_lengths.append(r2.length)
-        octile = float(lines[i].split("\t")[8])
+            pya_exp.append(r2.stats.expansions)
+            if octile > 0:
+                pya_octile.append(r2.length / octile)
         if r.length > 0 and octile > 0:
             octile_ratio.append(r.length / octile)
     print(f"  Funnel query:          median {1e3 * statistics.median(times):.3f} ms, "
@@ -244,9 +253,17 @@ def run_aurora(n_queries: int, vg_timeout: float, seed: int) -> None:
           "Euclidean shortest length, not the optimum)")
     if pya is not None:
         ratio = np.asarray(lengths) / np.maximum(pya_lengths, 1e-12)
-        print(f"  Polyanya query:        median {1e3 * statistics.median(pya_times):.3f} ms, "
-              f"max {1e3 * max(pya_times):.3f} ms; funnel length / polyanya length: "
-              f"mean {ratio.mean():.4f}, max {ratio.max():.4f}")
+        q_pya = 1e3 * statistics.median(pya_times)
+        print(f"  Polyanya query:        median {q_pya:.3f} ms, "
+              f"max {1e3 * max(pya_times):.3f} ms, median "
+              f"{statistics.median(pya_exp):.0f} expansions; funnel length / polyanya "
+              f"length: mean {ratio.mean():.4f}, max {ratio.max():.4f}")
+        # Scenario lengths are printed to 6 significant digits (README: relative 1e-5).
+        over = sum(r > 1 + 1e-5 for r in pya_octile)
+        print(f"  polyanya length / scen octile length: mean {np.mean(pya_octile):.4f}, "
+              f"max {np.max(pya_octile):.6f} ({over} above the octile upper bound)")
+        ok = "met" if q_pya < 20.0 else "NOT met"
+        print(f"  issue target (Polyanya median query on aurora < 20 ms): {q_pya:.3f} ms  {ok}")
     ctx = mp.get_context("fork")
     recv, send = ctx.Pipe(duplex=False)
     proc = ctx.Process(target=_vg_child, args=(pmap, asked, send), daemon=True)
@@ -285,7 +302,12 @@ def main(argv=None) -> int:
     ap.add_argument("--aurora-queries", type=int, default=200)
     ap.add_argument("--vg-timeout", type=float, default=60.0,
                     help="seconds allowed for the VisibilityGraph build on aurora")
+    ap.add_argument("--aurora-mesh", default="aurora.mesh",
+                    choices=["aurora.mesh", "aurora-merged.mesh"],
+                    help="the aurora mesh: as built from the grid, or with its cells merged")
     ap.add_argument("--no-aurora", action="store_true")
+    ap.add_argument("--no-maps", action="store_true",
+                    help="skip part 1 (random worlds and cluttered): aurora only")
     ap.add_argument("--seed", type=int, default=7)
     args = ap.parse_args(argv)
     # Compile (or load from the numba cache) before anything is timed.
@@ -299,11 +321,12 @@ def main(argv=None) -> int:
         ExtremityPeer(warm).query(s, t)
     except ImportError:
         pass
-    rows = run_maps(args.sizes, args.queries, args.goals, args.starts, args.seed)
-    print_table(rows)
-    check_targets(rows)
+    if not args.no_maps:
+        rows = run_maps(args.sizes, args.queries, args.goals, args.starts, args.seed)
+        print_table(rows)
+        check_targets(rows)
     if not args.no_aurora:
-        run_aurora(args.aurora_queries, args.vg_timeout, args.seed)
+        run_aurora(args.aurora_queries, args.vg_timeout, args.seed, args.aurora_mesh)
     return 0
 
 

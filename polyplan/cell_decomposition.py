@@ -14,7 +14,9 @@ neighbours share bit-identical corners.
 
 The roadmap (:class:`CellDecomposition`): a node at every cell's centroid and every portal's
 midpoint, joined within each cell; queries attach start and goal to the centroid and portal
-midpoints of their cells. Its paths are valid but not shortest.
+midpoints of their cells. Its paths are valid but not shortest. A* runs on an equivalent,
+smaller graph: the portal midpoints alone, two midpoints of a cell joined by the detour
+through its centroid, which gives the same paths with about half the expansions.
 """
 
 from __future__ import annotations
@@ -153,8 +155,12 @@ class CellDecomposition:
     graph : networkx.Graph
         Frozen roadmap: nodes ``0..n_cells-1`` are centroids (``"kind"`` = ``"centroid"``,
         ``"cell"`` = cell id), the rest portal midpoints (``"portal"``); an edge joins each
-        centroid to the midpoints of its cell's portals.
+        centroid to the midpoints of its cell's portals. Queries return its shortest
+        paths (found by A* on the portal midpoints, with each centroid folded into the
+        edges between its cell's portals).
     build_stats : BuildStats
+        ``nodes`` and ``edges`` count ``graph``; ``extra["search_edges"]`` the edges of the
+        folded graph A* runs on.
 
     Examples
     --------
@@ -199,17 +205,74 @@ class CellDecomposition:
         kinds = np.array(["centroid"] * nc + ["portal"] * len(portals), dtype=object)
         cell_attr = np.concatenate([np.arange(nc), -np.ones(len(portals), np.int64)])
         self.graph = make_roadmap(pos, edges, kind=kinds, attrs={"cell": cell_attr})
-        w = np.hypot(*(pos[edges[:, 0]] - pos[edges[:, 1]]).T) if len(edges) else np.empty(0)
-        self._arrays = RoadmapArrays.from_edges(pos, edges, w)
+        # The search runs on the portal midpoints alone. A centroid only ever joins portal
+        # midpoints of its cell (and a query's end, which reaches those midpoints directly at
+        # no more cost), so folding each centroid into edges midpoint -> centroid -> midpoint
+        # leaves every roadmap path and its length unchanged, while the search expands about
+        # half the nodes. A detour is never shorter than the straight line between its ends,
+        # so A*'s Euclidean heuristic stays admissible. The centroid each folded edge passes
+        # is put back in the path.
+        cen = np.asarray(mesh.centroids, dtype=float).reshape(-1, 2)
+        fold: dict[tuple[int, int], tuple[float, int]] = {}
+        for c, nodes in enumerate(self._cell_nodes):
+            ks = [q - nc for q in nodes[1:]]
+            d = np.hypot(*(mids[ks] - cen[c]).T).tolist() if ks else []
+            for x in range(len(ks)):
+                for y in range(x + 1, len(ks)):
+                    key, w = (ks[x], ks[y]), d[x] + d[y]
+                    # Two collinear portals on one wall can join the same two cells: keep
+                    # the shorter detour.
+                    if key not in fold or w < fold[key][0]:
+                        fold[key] = (w, c)
+        pairs = np.array(list(fold), dtype=np.int64).reshape(-1, 2)
+        self._via = {key: c for key, (_, c) in fold.items()}
+        self._cell_portals = [np.array(nodes[1:], dtype=np.int64) - nc
+                              for nodes in self._cell_nodes]
+        # Plain float pairs: a path is a few dozen points, built faster from lists than by
+        # numpy fancy indexing.
+        self._centroid_xy = [tuple(p) for p in cen.tolist()]
+        self._mid_xy = [tuple(p) for p in mids.tolist()]
+        self._arrays = RoadmapArrays.from_edges(
+            mids, pairs, np.array([w for w, _ in fold.values()], dtype=float))
         self.build_stats = BuildStats(
             time_s=time.perf_counter() - t0,
             nodes=len(pos),
             edges=len(edges),
-            extra={"cells": nc, "portals": len(portals), "kind": kind},
+            extra={"cells": nc, "portals": len(portals), "kind": kind,
+                   "search_edges": len(pairs)},
         )
 
     def __repr__(self) -> str:
         return f"CellDecomposition({self.pmap!r}, kind={self.kind!r}) with {self.mesh!r}"
+
+    def _ends(self, start: Any, goal: Any) -> tuple[np.ndarray, np.ndarray, int, int]:
+        """Start and goal as float arrays of shape (2,), and the cells holding them.
+
+        Raises
+        ------
+        InvalidQueryError
+            When a point is not a finite (x, y) pair or lies outside the free space.
+        """
+        try:
+            pts = np.asarray([start, goal], dtype=float)
+        except (TypeError, ValueError):
+            pts = np.empty(0)
+        if pts.shape == (2, 2) and np.isfinite(pts).all():
+            cells = self.mesh.locate(pts)
+            if (cells >= 0).all():
+                # The cells cover the closed free space to the same tolerance as the map's
+                # own test, which would only repeat this one (at a tenth of the query).
+                return pts[0], pts[1], int(cells[0]), int(cells[1])
+        # The map's checks accept more input shapes and word the errors.
+        s = self.pmap.check_point(start, "start")
+        t = self.pmap.check_point(goal, "goal")
+        cells = self.mesh.locate([s, t])
+        if (cells < 0).any():  # within the map's tolerance but off the cells: numerics
+            raise InvalidQueryError(
+                f"{'start' if cells[0] < 0 else 'goal'} lies in free space but in no cell "
+                "of the decomposition; move it off the boundary slightly"
+            )
+        return s, t, int(cells[0]), int(cells[1])
 
     def query(self, start: Any, goal: Any, *, max_expansions: int | None = None) -> PlanResult:
         """A path from ``start`` to ``goal`` through cell centroids and portal midpoints.
@@ -228,30 +291,32 @@ class CellDecomposition:
         """
         t0 = time.perf_counter()
         budget = check_budget(max_expansions)
-        s = self.pmap.check_point(start, "start")
-        t = self.pmap.check_point(goal, "goal")
+        s, t, cs, ct = self._ends(start, goal)
         # Solve in one canonical direction so that a reversed query gives the same path.
         flip = tuple(t.tolist()) < tuple(s.tolist())
         a, b = (t, s) if flip else (s, t)
-        cells = self.mesh.locate([a, b])
-        if (cells < 0).any():  # within the map's tolerance but off the cells: numerics
-            raise InvalidQueryError(
-                f"{'start' if (cells[0] < 0) != flip else 'goal'} lies in free space but in "
-                "no cell of the decomposition; move it off the boundary slightly"
-            )
+        ca, cb = (ct, cs) if flip else (cs, ct)
         overlay = Overlay(self._arrays, [a, b])
-        if cells[0] == cells[1]:
+        if ca == cb:
             overlay.link(0, [overlay.node(1)])
-        overlay.link(0, self._cell_nodes[cells[0]])
-        overlay.link(1, self._cell_nodes[cells[1]])
+        overlay.link(0, self._cell_portals[ca])
+        overlay.link(1, self._cell_portals[cb])
         out = search(self._arrays, overlay.node(0), overlay.node(1), overlay=overlay,
                      max_expansions=None if budget < 0 else budget)
         stats = SearchStats(out.expansions, out.generated, time.perf_counter() - t0,
-                            {"start_cell": int(cells[0]), "goal_cell": int(cells[1])})
+                            {"start_cell": cs, "goal_cell": ct})
         if out.status is not Status.SOLVED:
             return PlanResult.failed(out.status, self.name, stats)
-        path = overlay.position(out.nodes)
-        if flip:
-            path = path[::-1].copy()
+        # Between two portal midpoints the roadmap path passes the centroid it was folded
+        # from: put those centroids back.
+        mid = out.nodes[1:-1]
+        pts = [(0.0, 0.0)]
+        for i, p in enumerate(mid):
+            if i:
+                q = mid[i - 1]
+                pts.append(self._centroid_xy[self._via[(q, p) if q < p else (p, q)]])
+            pts.append(self._mid_xy[p])
+        pts.append((0.0, 0.0))
+        path = np.array(pts[::-1] if flip else pts)
         path[0], path[-1] = s, t
         return PlanResult.solved(path, self.name, stats)

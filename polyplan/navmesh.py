@@ -205,7 +205,11 @@ class NavMesh:
         hits: list[list[int]] = [[] for _ in range(n)]
         if n and self.n_cells:
             inp, tree = self._tree.query(geoms, predicate="intersects")
-            miss = np.setdiff1d(np.arange(n), inp)
+            # A mask, not np.setdiff1d: that sorts, and costs more than the tree query for
+            # the two points of a planner's query.
+            found = np.zeros(n, dtype=bool)
+            found[inp] = True
+            miss = np.flatnonzero(~found)
             if len(miss):
                 i2, t2 = self._tree.query(geoms[miss], predicate="dwithin",
                                           distance=self.tolerance)

@@ -14,7 +14,14 @@ a superset of Polyanya's *non-observable* successors, so the search stays comple
 The heuristic is the length of the shortest path from the root through the interval to the
 goal (the goal reflected across the interval's line when it lies on the root's side); it is
 exact once the next cell holds the goal, so the first such node popped ends the search.
-Pruning is at root level: a root is kept only with the best ``g`` seen for it.
+Pruning is at root level: a root is kept only with the best ``g`` seen for it. Two of the
+paper's improvements cut the work on large meshes: dead ends (here whole regions of cells
+that hang off the rest of the mesh by one portal, found once at build time) are entered only
+when they hold the goal, and a node with a single interval successor has that successor
+expanded at once instead of through the open list, when it is no worse than the best node
+there.
+
+``query(..., trace=True)`` also returns the nodes expanded, in order, for drawing.
 
 Robustness (see PITFALLS, "Polyanya"): interval end points within ``1e-9`` of an edge's end
 are snapped onto the vertex, zero-width intervals (slivers) are dropped, an edge collinear
@@ -102,6 +109,17 @@ def _nb_clip(rx, ry, px, py, ex, ey, bx, by, ax, ay):
 
 
 @nb.njit(cache=True)
+def _nb_dead_end(c, d, PAR, TIN, TOUT, GT):
+    """Whether stepping from cell c into cell d enters a dead end without the goal."""
+    if PAR[d] != c:
+        return False
+    for x in GT:
+        if TIN[d] <= x < TOUT[d]:
+            return False
+    return True
+
+
+@nb.njit(cache=True)
 def _nb_turn(heap, cnt, rx, ry, ri, g, c, cone, bx, by, ax, ay, gx, gy, CS, VX, VY, COR, RK,
              WOK, W, best, rxs, rys, rpar, tol):
     s0 = CS[c]
@@ -158,7 +176,7 @@ def _nb_turn(heap, cnt, rx, ry, ri, g, c, cone, bx, by, ax, ay, gx, gy, CS, VX, 
 
 @nb.njit(cache=True)
 def _nb_root(heap, cnt, ri, rk, g, cells, bx, by, ax, ay, sig, gx, gy, is_goal, CS, VX, VY,
-             NB, RV, COR, RK, WOK, W, best, rxs, rys, rpar, tol):
+             NB, RV, COR, RK, WOK, W, PAR, TIN, TOUT, GT, best, rxs, rys, rpar, tol):
     rx, ry = rxs[ri], rys[ri]
     for c in cells:
         s0 = CS[c]
@@ -170,7 +188,7 @@ def _nb_root(heap, cnt, ri, rk, g, cells, bx, by, ax, ay, sig, gx, gy, is_goal, 
         for j in range(n):
             e = s0 + j
             d = NB[e]
-            if d < 0:
+            if d < 0 or _nb_dead_end(c, d, PAR, TIN, TOUT, GT):
                 continue
             e2 = s0 + (j + 1) % n
             px, py, qx, qy = VX[e], VY[e], VX[e2], VY[e2]
@@ -222,20 +240,42 @@ def _nb_path(rxs, rys, rpar, ri, bx, by, bend, gx, gy):
 
 
 @nb.njit(cache=True)
-def _nb_search(sx, sy, gx, gy, start_cells, is_goal, budget, CS, VX, VY, NB, RV, COR, RK,
-               WOK, W, FS, FC, nkeys, tol):
+def _nb_trace_rows(tr):
+    out = np.empty((len(tr), 7))
+    for i in range(len(tr)):
+        for j in range(7):
+            out[i, j] = tr[i][j]
+    return out
+
+
+@nb.njit(cache=True)
+def _nb_search(sx, sy, gx, gy, start_cells, is_goal, budget, trace, CS, VX, VY, NB, RV, COR,
+               RK, WOK, W, FS, FC, PAR, TIN, TOUT, GT, nkeys, tol):
     heap = [(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)]
     heap.pop()
+    # Expanded nodes, recorded only on request: one branch per expansion otherwise.
+    tr = [(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)]
+    tr.pop()
     best = np.full(nkeys, np.inf)
     rxs = [sx]
     rys = [sy]
     rpar = [-1]
     cnt = _nb_root(heap, 0, 0, -1, 0.0, start_cells, 0.0, 0.0, 0.0, 0.0, 0, gx, gy, is_goal,
-                   CS, VX, VY, NB, RV, COR, RK, WOK, W, best, rxs, rys, rpar, tol)
+                   CS, VX, VY, NB, RV, COR, RK, WOK, W, PAR, TIN, TOUT, GT, best, rxs, rys,
+                   rpar, tol)
     expansions = 0
     empty = np.empty((0, 2))
-    while len(heap) > 0:
-        item = heapq.heappop(heap)
+    item = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    held = False
+    while held or len(heap) > 0:
+        # A node whose expansion gave a single interval (a corridor cell) is expanded next
+        # without a trip through the heap (after Cui et al.'s intermediate pruning). The
+        # search only ends on popping a goal node, so a successor in a goal cell always goes
+        # onto the heap.
+        if held:
+            held = False
+        else:
+            item = heapq.heappop(heap)
         g = item[2]
         lx, ly, qx, qy = item[3], item[4], item[5], item[6]
         ri, rk, c, k = int(item[7]), int(item[8]), int(item[9]), int(item[10])
@@ -243,7 +283,8 @@ def _nb_search(sx, sy, gx, gy, start_cells, is_goal, budget, CS, VX, VY, NB, RV,
             continue
         rx, ry = rxs[ri], rys[ri]
         if c == -2:
-            return 0, _nb_path(rxs, rys, rpar, ri, 0.0, 0.0, 0, gx, gy), expansions, cnt
+            return (0, _nb_path(rxs, rys, rpar, ri, 0.0, 0.0, 0, gx, gy), expansions, cnt,
+                    _nb_trace_rows(tr))
         if c >= 0 and is_goal[c]:
             bend = _nb_through(rx, ry, lx, ly, qx, qy, gx, gy)[1]
             if bend == 1:
@@ -252,14 +293,19 @@ def _nb_search(sx, sy, gx, gy, start_cells, is_goal, budget, CS, VX, VY, NB, RV,
                 p = _nb_path(rxs, rys, rpar, ri, qx, qy, 1, gx, gy)
             else:
                 p = _nb_path(rxs, rys, rpar, ri, 0.0, 0.0, 0, gx, gy)
-            return 0, p, expansions, cnt
+            return 0, p, expansions, cnt, _nb_trace_rows(tr)
         if budget >= 0 and expansions >= budget:
-            return 2, empty, expansions, cnt
+            return 2, empty, expansions, cnt, _nb_trace_rows(tr)
         expansions += 1
+        if trace:
+            if c == -1:  # a corner: its "interval" fields hold the wedge, not points
+                tr.append((rx, ry, rx, ry, rx, ry, -1.0))
+            else:
+                tr.append((rx, ry, lx, ly, qx, qy, float(c)))
         if c == -1:
             cnt = _nb_root(heap, cnt, ri, rk, g, FC[FS[rk]:FS[rk + 1]], lx, ly, qx, qy, k, gx,
-                           gy, is_goal, CS, VX, VY, NB, RV, COR, RK, WOK, W, best, rxs, rys,
-                           rpar, tol)
+                           gy, is_goal, CS, VX, VY, NB, RV, COR, RK, WOK, W, PAR, TIN, TOUT,
+                           GT, best, rxs, rys, rpar, tol)
             continue
         ax, ay = lx - rx, ly - ry
         bx, by = qx - rx, qy - ry
@@ -267,10 +313,12 @@ def _nb_search(sx, sy, gx, gy, start_cells, is_goal, budget, CS, VX, VY, NB, RV,
                        COR, RK, WOK, W, best, rxs, rys, rpar, tol)
         s0 = CS[c]
         n = CS[c + 1] - s0
+        nsucc = 0
+        first = item
         for j in range(n):
             e = s0 + j
             d = NB[e]
-            if d < 0 or j == k:
+            if d < 0 or j == k or _nb_dead_end(c, d, PAR, TIN, TOUT, GT):
                 continue
             e2 = s0 + (j + 1) % n
             px, py, nqx, nqy = VX[e], VY[e], VX[e2], VY[e2]
@@ -289,10 +337,25 @@ def _nb_search(sx, sy, gx, gy, start_cells, is_goal, budget, CS, VX, VY, NB, RV,
             else:
                 Rx, Ry = px + lo * ex, py + lo * ey
             cnt += 1
-            heapq.heappush(heap, (g + _nb_h(rx, ry, Lx, Ly, Rx, Ry, gx, gy), float(cnt), g,
-                                  Lx, Ly, Rx, Ry, float(ri), float(rk), float(d),
-                                  float(RV[e])))
-    return 1, empty, expansions, cnt
+            node = (g + _nb_h(rx, ry, Lx, Ly, Rx, Ry, gx, gy), float(cnt), g, Lx, Ly, Rx, Ry,
+                    float(ri), float(rk), float(d), float(RV[e]))
+            if nsucc == 0:
+                first = node
+            else:
+                if nsucc == 1:
+                    heapq.heappush(heap, first)
+                heapq.heappush(heap, node)
+            nsucc += 1
+        if nsucc == 1:
+            # Only when it would be popped next anyway (up to ties on f): a corridor then
+            # costs no heap operations, and the search expands the nodes it would otherwise.
+            # Held regardless of f, it expands many nodes no best-first order would reach.
+            if is_goal[int(first[9])] or (len(heap) > 0 and first[0] > heap[0][0]):
+                heapq.heappush(heap, first)
+            else:
+                item = first
+                held = True
+    return 1, empty, expansions, cnt, _nb_trace_rows(tr)
 
 
 @register
@@ -420,6 +483,7 @@ class Polyanya:
                        for e in ends]
         self._corner = [[corner_key[k] for k in row] for row in self._rootkey]
         self._arrays = self._flat_arrays()
+        self._tin = self._arrays[-2]  # a query passes the goal cells' numbers to the search
         self.build_stats = BuildStats(
             time_s=time.perf_counter() - t0,
             nodes=len(vxy),
@@ -447,14 +511,66 @@ class Polyanya:
                      dtype=float).reshape(K, 4),
             np.cumsum([0] + [len(f) for f in self._fan]).astype(np.int64),
             np.array([c for f in self._fan for c in f], dtype=np.int64),
+            *self._dead_ends(),
         )
         for a in arrays:
             a.setflags(write=False)
         return arrays
 
+    def _dead_ends(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The dead ends of the mesh, as a forest of cells, and its Euler-tour numbering.
+
+        Cells are peeled off while they have at most one portal left to unpeeled cells (a
+        pair of cells sharing two portals never counts as one); a peeled cell's parent is
+        that last neighbour, -1 for the rest. The subtree of a peeled cell meets the other
+        cells only through the portal to its parent, and a shortest path crosses a segment
+        at most once, so it enters the subtree only when the goal lies inside
+        (the generalisation of Cui et al.'s dead-end pruning to whole regions). Subtree
+        membership is ``tin[d] <= tin[x] < tout[d]``.
+        """
+        nbr = [[d for d in row if d >= 0] for row in self._nbr]
+        n = len(nbr)
+        deg = [len(row) for row in nbr]
+        parent = [-1] * n
+        peeled = [False] * n
+        stack = [c for c in range(n) if deg[c] <= 1]
+        while stack:
+            c = stack.pop()
+            if peeled[c]:
+                continue
+            peeled[c] = True
+            for d in nbr[c]:
+                if not peeled[d]:
+                    parent[c] = d
+                    deg[d] -= 1
+                    if deg[d] == 1:
+                        stack.append(d)
+        children: list[list[int]] = [[] for _ in range(n)]
+        for c, p in enumerate(parent):
+            if p >= 0:
+                children[p].append(c)
+        tin, tout = [0] * n, [0] * n
+        clock = 0
+        for root in range(n):
+            if parent[root] >= 0:
+                continue
+            todo = [(root, False)]
+            while todo:
+                c, done = todo.pop()
+                if done:
+                    tout[c] = clock
+                    continue
+                tin[c] = clock
+                clock += 1
+                todo.append((c, True))
+                todo.extend((d, False) for d in children[c])
+        return (np.array(parent, dtype=np.int64), np.array(tin, dtype=np.int64),
+                np.array(tout, dtype=np.int64))
+
     # -- the search --------------------------------------------------------------------------
 
-    def query(self, start: Any, goal: Any, *, max_expansions: int | None = None) -> PlanResult:
+    def query(self, start: Any, goal: Any, *, max_expansions: int | None = None,
+              trace: bool = False) -> PlanResult:
         """Shortest path from ``start`` to ``goal``.
 
         The search itself is compiled with numba.
@@ -465,21 +581,45 @@ class Polyanya:
             Points in the closed free space.
         max_expansions : int, optional
             Stop with ``Status.BUDGET_EXHAUSTED`` after this many node expansions.
+        trace : bool, default False
+            Also record the search nodes expanded, in expansion order, in ``stats.extra``:
+            ``"expanded"``, a float ndarray of shape (N, 6), one row ``(root_x, root_y,
+            left_x, left_y, right_x, right_y)`` per node (the root and the interval's end
+            points, left and right as seen from the root), and ``"expanded_cells"``, an int
+            ndarray of shape (N,), the cell each interval opens into. A node whose cell is -1
+            is a turning point expanded into the cells around it; its interval is the root
+            itself. N equals ``stats.expansions``; a query answered by the straight segment
+            expands nothing (N = 0).
 
         Returns
         -------
         PlanResult
             ``SOLVED`` with the shortest path (the straight segment when start sees goal),
             or ``NO_PATH``.
+
+        Examples
+        --------
+        >>> import polyplan
+        >>> pa = Polyanya(polyplan.datasets.load("office"))
+        >>> res = pa.query((2.0, 2.0), (27.0, 17.0), trace=True)
+        >>> nodes = res.stats.extra["expanded"]
+        >>> nodes.shape == (res.stats.expansions, 6)
+        True
         """
         t0 = time.perf_counter()
         budget = check_budget(max_expansions)
+        if not isinstance(trace, bool | np.bool_):
+            raise InvalidQueryError(f"trace must be True or False, got {trace!r}")
         s = self.pmap.check_point(start, "start")
         t = self.pmap.check_point(goal, "goal")
         sx, sy = float(s[0]), float(s[1])
         gx, gy = float(t[0]), float(t[1])
+        extra: dict[str, Any] = {}
+        if trace:
+            extra["expanded"] = np.empty((0, 6))
+            extra["expanded_cells"] = np.empty(0, dtype=np.int64)
         if (sx, sy) == (gx, gy) or self.pmap.segments_free(s, t)[0]:
-            stats = SearchStats(0, 0, time.perf_counter() - t0, {})
+            stats = SearchStats(0, 0, time.perf_counter() - t0, extra)
             return PlanResult.solved(np.array([s, t]), self.name, stats)
         _, hits = self.mesh.locate_all([s, t])
         if not hits[0] or not hits[1]:
@@ -489,12 +629,14 @@ class Polyanya:
             )
         is_goal = np.zeros(self.mesh.n_cells, dtype=np.bool_)
         is_goal[hits[1]] = True
-        code, pts, exp, gen = _nb_search(sx, sy, gx, gy, np.array(hits[0], dtype=np.int64),
-                                         is_goal, budget, *self._arrays, len(self._fan),
-                                         self._tol)
+        code, pts, exp, gen, rows = _nb_search(
+            sx, sy, gx, gy, np.array(hits[0], dtype=np.int64), is_goal, budget, bool(trace),
+            *self._arrays, self._tin[hits[1]], len(self._fan), self._tol)
         status = (Status.SOLVED, Status.NO_PATH, Status.BUDGET_EXHAUSTED)[code]
         exp, gen = int(exp), int(gen)
-        extra: dict[str, Any] = {}
+        if trace:
+            extra["expanded"] = rows[:, :6].copy()
+            extra["expanded_cells"] = rows[:, 6].astype(np.int64)
         stats = SearchStats(exp, gen, time.perf_counter() - t0, extra)
         if status is not Status.SOLVED:
             return PlanResult.failed(status, self.name, stats)
