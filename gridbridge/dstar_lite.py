@@ -7,18 +7,33 @@ Both planners keep, per cell, the cost-to-source estimate ``g``, the one-step lo
 ``rhs`` and the key of the cell's live priority-queue entry. The search runs from a
 *source* (``rhs = 0``) towards a *target* whose key ends it: D* Lite searches backwards
 (source = goal, target = the agent's cell) so that moving the agent keeps every ``g``
-valid; LPA* searches forwards (source = start, target = goal). Keys are
-``(min(g, rhs) + h(target, s) + k_m, min(g, rhs))``; D* Lite adds
-``h(s_last, s_start)`` to ``k_m`` after each move instead of re-sorting the queue, and
-LPA* keeps ``k_m = 0``.
+valid; LPA* searches forwards (source = start, target = goal). D* Lite adds
+``h(s_last, s_start)`` to the key modifier ``k_m`` when the map changes after moves,
+instead of re-sorting the queue; LPA* keeps ``k_m = 0``.
 
-The priority queue is an array heap of ``(k1, k2, cell)`` rows with lazy deletion: an
-entry is live only while its cell is locally inconsistent (``g != rhs``) and the entry's
-key equals the cell's recorded key, so a cell is never searched for inside the heap; a
-changed key pushes a fresh entry and the old one is dropped when it reaches the top.
-:func:`compute_shortest_path` (ComputeShortestPath) and :func:`update_cells_kernel` (the
-edge-cost updates of changed cells) run entirely in numba over flat arrays; the Python
-classes keep the state between calls.
+Keys are ``(k1, k2) = (min(g, rhs) + h(target, s) + k_m, min(g, rhs))``, smaller first,
+as in the paper. (Breaking ``k1`` ties towards the larger ``rhs`` instead, as A* on grids
+breaks them towards larger ``g``, was tried: it can be made correct by ranking every
+underconsistent cell before the overconsistent ones of equal ``k1``, and it makes the first
+search walk the path instead of filling the parallelogram of equal ``k1``; but the work only
+moves to the repairs after the first detour, which must then expand that region anyway, at a
+higher cost per expansion, so navigation took about 1.5 times as long.)
+
+Rounding. Path costs sum 1s and sqrt(2)s in different orders, so equal costs can differ in
+their last bits. Keys tie, ``g`` and ``rhs`` count as equal, and a relaxation lowers ``rhs``
+only when they differ by more than ``1e-12`` of their size: a relaxation that lowered a
+settled cell's ``rhs`` by noise would reopen it and, through it, every cell settled from it,
+and a recomputed ``rhs`` one ulp above ``g`` would raise a whole subtree.
+
+The priority queue is an array heap of ``(k1, k2, cell)`` rows (the layout, allocation and
+growth of :mod:`gridbridge.search_kernels`' open list; the order is its own, because ``k1``
+ties must be recognised within rounding) with lazy deletion: an entry is live only while
+its key equals the cell's recorded key (NaN for a cell that has no live entry), so a cell is
+never searched for inside the heap; a changed key pushes a fresh entry and the old one is
+dropped when it reaches the top. :func:`compute_shortest_path` (ComputeShortestPath),
+:func:`update_cells_kernel` (the edge-cost updates of changed cells) and
+:func:`agent_step` (one step of the paper's main loop, for :func:`gridbridge.navigate`) run
+entirely in numba over flat arrays; the Python classes keep the state between calls.
 
 Edge costs. Cell ``u`` has a traversal cost ``cost[u] >= 1`` (1 on a plain occupancy
 grid, ``inf`` when blocked). The step from ``u`` to a neighbour ``v`` costs
@@ -27,14 +42,15 @@ cells, so the grid graph stays undirected (a backward search needs no separate
 predecessor costs). A diagonal step also needs its two orthogonal side cells free (or,
 with corner cutting, one of them); the side cells' costs do not enter the step's cost.
 Because every step costs at least its length, the octile distance is a consistent
-heuristic for any cost grid.
+heuristic for any cost grid. Which steps are allowed is kept as one bit per direction in a
+byte per cell (:func:`refresh_masks`), refreshed around changed cells.
 """
 
 from __future__ import annotations
 
 import math
 import time
-from typing import Any, ClassVar
+from typing import Any, ClassVar, NamedTuple
 
 import numba as nb
 import numpy as np
@@ -44,15 +60,27 @@ from polyplan.result import Status
 
 from .grid import OccupancyGrid
 from .grid_planner import CellPlan, GridPlanner, GridPlanResult
-from .search_kernels import flat_to_cells
+from .search_kernels import flat_to_cells, heap_grow, heap_new
 
-__all__ = ["DStarLite", "compute_shortest_path", "update_cells_kernel", "extract_path"]
+__all__ = ["DStarLite", "AgentStep", "compute_shortest_path", "update_cells_kernel",
+           "extract_path", "agent_step", "refresh_masks"]
 
 #: Heuristic codes of the kernels.
 H_ZERO, H_MANHATTAN, H_OCTILE = 0, 1, 2
 HEURISTICS = {"zero": H_ZERO, "manhattan": H_MANHATTAN, "octile": H_OCTILE}
 
 _INF = np.inf
+_NO_CELLS = np.empty((0, 2), np.int64)
+_NO_FLAGS = np.empty(0, np.bool_)
+
+
+class AgentStep(NamedTuple):
+    """What :meth:`DStarLite.step` returns."""
+
+    next_cell: tuple[int, int] | None
+    expanded: int
+    updated: int
+    replanned: bool
 
 
 # -- compiled core ----------------------------------------------------------------------------
@@ -93,35 +121,44 @@ def _heur(r0, c0, r1, c1, mode):
 
 
 @nb.njit(cache=True, inline="always")
-def _less(a1, a2, b1, b2):
-    """Key order: ``k1`` first, equal within rounding, then ``k2``.
+def _below(a, b):
+    """Whether ``a < b`` by more than rounding: ``a`` and ``b`` are sums of step costs, the
+    heuristic and ``k_m`` taken in different orders for different cells, so two
+    mathematically equal values can differ in their last bits (up to about ``1e-16`` times
+    the value per term summed)."""
+    if a == _INF or b == _INF:
+        return a < b
+    return a < b - 1e-12 * (abs(a) + abs(b) + 1.0)
 
-    ``k1`` sums path costs, the heuristic and ``k_m`` in different orders for different
-    cells, so two mathematically equal ``k1`` can differ in the last bits; an exact
-    comparison would then let the tie-break on ``k2`` fail and stop the search early.
-    """
-    if a1 == np.inf or b1 == np.inf:
-        return a1 < b1 or (a1 == b1 and a2 < b2)
-    tol = 1e-10 * (abs(a1) + abs(b1) + 1.0)
-    d = a1 - b1
-    if d < -tol:
+
+@nb.njit(cache=True, inline="always")
+def _differ(a, b):
+    """Whether ``a`` and ``b`` differ by more than rounding (``inf`` equals only itself)."""
+    return _below(a, b) or _below(b, a)
+
+
+@nb.njit(cache=True, inline="always")
+def _before(a1, a2, b1, b2):
+    """Whether key ``(a1, a2)`` comes before key ``(b1, b2)``: smaller ``k1`` first, then
+    smaller ``k2``, with ``k1`` equal within rounding (an exact comparison would let noise in
+    the last bits decide instead of ``k2``, and stop a search early)."""
+    if _below(a1, b1):
         return True
-    if d > tol:
+    if _below(b1, a1):
         return False
     return a2 < b2
 
 
 @nb.njit(cache=True)
-def _heap_push(heap, size, k1, k2, node):
-    """Insert ``(k1, k2, node)``; returns ``(heap, size)`` (the heap may be a new array)."""
+def _push(heap, size, k1, k2, node):
+    """Insert ``(k1, k2, node)``; returns ``(heap, size)`` (a full heap is replaced by a
+    bigger copy)."""
     if size == heap.shape[0]:
-        bigger = np.empty((2 * heap.shape[0], 3), np.float64)
-        bigger[:size] = heap[:size]
-        heap = bigger
+        heap = heap_grow(heap)
     i = size
     while i > 0:
         p = (i - 1) >> 1
-        if _less(k1, k2, heap[p, 0], heap[p, 1]):
+        if _before(k1, k2, heap[p, 0], heap[p, 1]):
             heap[i, 0] = heap[p, 0]
             heap[i, 1] = heap[p, 1]
             heap[i, 2] = heap[p, 2]
@@ -135,10 +172,11 @@ def _heap_push(heap, size, k1, k2, node):
 
 
 @nb.njit(cache=True)
-def _heap_pop(heap, size):
+def _pop(heap, size):
     """Drop the top entry of a non-empty heap; returns the new size."""
     size -= 1
     if size > 0:
+        # The last entry sinks from the root: one write per level instead of a swap.
         k1 = heap[size, 0]
         k2 = heap[size, 1]
         x = heap[size, 2]
@@ -148,10 +186,10 @@ def _heap_pop(heap, size):
             if child >= size:
                 break
             right = child + 1
-            if right < size and _less(heap[right, 0], heap[right, 1], heap[child, 0],
-                                      heap[child, 1]):
+            if right < size and _before(heap[right, 0], heap[right, 1], heap[child, 0],
+                                        heap[child, 1]):
                 child = right
-            if _less(heap[child, 0], heap[child, 1], k1, k2):
+            if _before(heap[child, 0], heap[child, 1], k1, k2):
                 heap[i, 0] = heap[child, 0]
                 heap[i, 1] = heap[child, 1]
                 heap[i, 2] = heap[child, 2]
@@ -165,83 +203,118 @@ def _heap_pop(heap, size):
 
 
 @nb.njit(cache=True)
-def _update_vertex(u, g, rhs, key, inopen, heap, size, cols, target, km, hmode):
-    """UpdateVertex: (re)queue ``u`` when inconsistent, unqueue it (lazily) otherwise.
-    Returns ``(heap, size, pushed)``."""
-    if g[u] != rhs[u]:
-        m = min(g[u], rhs[u])
+def refresh_masks(masks, cells, cost, rows, cols, drs, dcs, steps, corner_cutting):
+    """Recompute ``masks[u]`` (bit ``k``: step ``k`` from ``u`` is allowed) for the flat
+    cells ``cells`` from the current costs.
+
+    The searches test a bit instead of re-reading up to four costs with bounds checks per
+    step (as :class:`gridbridge.search_kernels.MoveTable` does for the other searches); a
+    step's admissibility depends only on cells of the source's 3x3 block, so a changed cell
+    refreshes the masks of its block.
+    """
+    for i in range(cells.shape[0]):
+        u = cells[i]
         r = u // cols
         c = u - r * cols
-        tr = target // cols
-        k1 = m + _heur(r, c, tr, target - tr * cols, hmode) + km
-        if inopen[u] and key[u, 0] == k1 and key[u, 1] == m:
-            return heap, size, 0
-        heap, size = _heap_push(heap, size, k1, m, u)
-        key[u, 0] = k1
-        key[u, 1] = m
-        inopen[u] = 1
-        return heap, size, 1
-    inopen[u] = 0
-    return heap, size, 0
+        bits = 0
+        for k in range(drs.shape[0]):
+            if _edge(cost, rows, cols, r, c, drs[k], dcs[k], steps[k], corner_cutting) < _INF:
+                bits |= 1 << k
+        masks[u] = bits
 
 
 @nb.njit(cache=True)
-def _best_rhs(u, g, cost, rows, cols, drs, dcs, steps, corner_cutting):
-    """min over the neighbours v of c(u, v) + g(v)."""
-    r = u // cols
-    c = u - r * cols
-    best = _INF
-    for k in range(drs.shape[0]):
-        ce = _edge(cost, rows, cols, r, c, drs[k], dcs[k], steps[k], corner_cutting)
-        if ce == _INF:
-            continue
-        val = ce + g[u + drs[k] * cols + dcs[k]]
-        if val < best:
-            best = val
-    return best
-
-
-@nb.njit(cache=True)
-def update_cells_kernel(changed, g, rhs, key, inopen, heap, size, cost, rows, cols, drs, dcs,
-                        steps, corner_cutting, hmode, source, target, km):
-    """Re-establish ``rhs`` after the costs of the flat cells ``changed`` were rewritten.
-
-    Every edge whose cost or admissibility a cell affects has both ends in that cell's 3x3
-    block (its own steps, and without corner cutting the diagonals past its corners, which
-    join its orthogonal neighbours), so each such cell gets its ``rhs`` recomputed from its
-    neighbours and is requeued. Returns ``(heap, size, updated, pushed)``.
-    """
-    mark = np.zeros(rows * cols, np.uint8)
-    updated = 0
-    pushed = 0
+def _blocks(changed, rows, cols):
+    """The flat cells of the 3x3 blocks around the flat cells ``changed``, each once."""
+    # Neighbouring blocks overlap; sorting the candidates finds the repeats in O(k log k),
+    # where a per-cell mark would cost a pass over the whole grid.
+    cand = np.empty(9 * changed.shape[0], np.int64)
+    k = 0
     for i in range(changed.shape[0]):
-        u0 = changed[i]
-        r0 = u0 // cols
-        c0 = u0 - r0 * cols
+        r0 = changed[i] // cols
+        c0 = changed[i] - r0 * cols
         for dr in range(-1, 2):
             for dc in range(-1, 2):
                 r = r0 + dr
                 c = c0 + dc
-                if r < 0 or r >= rows or c < 0 or c >= cols:
-                    continue
-                u = r * cols + c
-                if mark[u]:
-                    continue
-                mark[u] = 1
-                if u != source:
-                    rhs[u] = _best_rhs(u, g, cost, rows, cols, drs, dcs, steps, corner_cutting)
-                heap, size, p = _update_vertex(u, g, rhs, key, inopen, heap, size, cols, target,
-                                               km, hmode)
-                updated += 1
-                pushed += p
+                if 0 <= r < rows and 0 <= c < cols:
+                    cand[k] = r * cols + c
+                    k += 1
+    return np.unique(cand[:k])
+
+
+@nb.njit(cache=True, inline="always")
+def _key_of(u, r, c, g, rhs, tr, tc, km, hmode):
+    """The key ``(k1, k2)`` of cell ``u`` at ``(r, c)``; the target is at ``(tr, tc)``."""
+    m = min(g[u], rhs[u])
+    return m + _heur(r, c, tr, tc, hmode) + km, m
+
+
+@nb.njit(cache=True)
+def _update_vertex(u, r, c, g, rhs, key, heap, size, tr, tc, km, hmode):
+    """UpdateVertex: (re)queue ``u`` (at ``(r, c)``) when inconsistent, unqueue it (lazily)
+    otherwise. Returns ``(heap, size, pushed)``."""
+    if _differ(g[u], rhs[u]):
+        k1, k2 = _key_of(u, r, c, g, rhs, tr, tc, km, hmode)
+        if key[u, 0] == k1 and key[u, 1] == k2:
+            return heap, size, 0  # its live entry already has this key
+        heap, size = _push(heap, size, k1, k2, u)
+        key[u, 0] = k1
+        key[u, 1] = k2
+        return heap, size, 1
+    key[u, 0] = np.nan  # no live entry: NaN equals no heap key
+    return heap, size, 0
+
+
+@nb.njit(cache=True)
+def _best_rhs(u, g, cost, masks, cols, drs, dcs, steps):
+    """min over the neighbours v of c(u, v) + g(v)."""
+    best = _INF
+    bits = masks[u]
+    cu = cost[u]
+    for k in range(drs.shape[0]):
+        if (bits >> k) & 1:
+            v = u + drs[k] * cols + dcs[k]
+            val = steps[k] * (cu + cost[v]) * 0.5 + g[v]
+            if val < best:
+                best = val
+    return best
+
+
+@nb.njit(cache=True)
+def update_cells_kernel(changed, g, rhs, key, heap, size, cost, masks, rows, cols, drs, dcs,
+                        steps, corner_cutting, hmode, source, target, km):
+    """Re-establish the move masks and ``rhs`` after the costs of the flat cells
+    ``changed`` were rewritten.
+
+    Every edge whose cost or admissibility a cell affects has both ends in that cell's 3x3
+    block (its own steps, and without corner cutting the diagonals past its corners, which
+    join its orthogonal neighbours), so each such cell gets its mask and ``rhs`` recomputed
+    and is requeued. Returns ``(heap, size, updated, pushed)``.
+    """
+    cand = _blocks(changed, rows, cols)
+    refresh_masks(masks, cand, cost, rows, cols, drs, dcs, steps, corner_cutting)
+    tr = target // cols
+    tc = target - tr * cols
+    updated = 0
+    pushed = 0
+    for i in range(cand.shape[0]):
+        u = cand[i]
+        if u != source:
+            rhs[u] = _best_rhs(u, g, cost, masks, cols, drs, dcs, steps)
+        r = u // cols
+        heap, size, p = _update_vertex(u, r, u - r * cols, g, rhs, key, heap, size, tr, tc, km,
+                                       hmode)
+        updated += 1
+        pushed += p
     return heap, size, updated, pushed
 
 
 @nb.njit(cache=True)
-def compute_shortest_path(g, rhs, key, inopen, heap, size, cost, rows, cols, drs, dcs, steps,
-                          corner_cutting, hmode, source, target, km):
+def compute_shortest_path(g, rhs, key, heap, size, cost, masks, cols, drs, dcs, steps, hmode,
+                          source, target, km):
     """ComputeShortestPath of the optimised D* Lite / LPA*, until ``target`` is consistent
-    and no live key is below its key.
+    and no live key comes before its key.
 
     Returns ``(heap, size, expanded, updated, pushed)``: ``expanded`` counts the cells made
     consistent or raised to ``inf`` (key refreshes excluded), ``updated`` the ``rhs``
@@ -257,77 +330,99 @@ def compute_shortest_path(g, rhs, key, inopen, heap, size, cost, rows, cols, drs
         # Drop stale entries (cell consistent again, or requeued with another key).
         while size > 0:
             u = np.int64(heap[0, 2])
-            if inopen[u] and heap[0, 0] == key[u, 0] and heap[0, 1] == key[u, 1]:
+            if heap[0, 0] == key[u, 0] and heap[0, 1] == key[u, 1]:
                 break
-            size = _heap_pop(heap, size)
+            size = _pop(heap, size)
         if size == 0:
             break
         kt1 = heap[0, 0]
         kt2 = heap[0, 1]
         ms = min(g[target], rhs[target])
-        if not (_less(kt1, kt2, ms + km, ms) or rhs[target] > g[target]):
+        if not (_before(kt1, kt2, ms + km, ms) or _below(g[target], rhs[target])):
             break
         u = np.int64(heap[0, 2])
         r = u // cols
         c = u - r * cols
-        m = min(g[u], rhs[u])
-        kn1 = m + _heur(r, c, tr, tc, hmode) + km
-        if _less(kt1, kt2, kn1, m):
+        kn1, kn2 = _key_of(u, r, c, g, rhs, tr, tc, km, hmode)
+        if _before(kt1, kt2, kn1, kn2):
             # The key was computed with an older k_m: refresh it instead of re-sorting.
-            size = _heap_pop(heap, size)
-            heap, size = _heap_push(heap, size, kn1, m, u)
+            size = _pop(heap, size)
+            heap, size = _push(heap, size, kn1, kn2, u)
             key[u, 0] = kn1
-            key[u, 1] = m
+            key[u, 1] = kn2
             pushed += 1
             continue
         expanded += 1
+        size = _pop(heap, size)
+        key[u, 0] = np.nan
+        bits = masks[u]
+        cu = cost[u]
         if g[u] > rhs[u]:
             # Overconsistent: settle u and relax its neighbours.
             g[u] = rhs[u]
-            size = _heap_pop(heap, size)
-            inopen[u] = 0
             gu = g[u]
             for k in range(nsteps):
-                ce = _edge(cost, rows, cols, r, c, drs[k], dcs[k], steps[k], corner_cutting)
-                if ce == _INF:
+                if not (bits >> k) & 1:
                     continue
                 v = u + drs[k] * cols + dcs[k]
-                if v != source and ce + gu < rhs[v]:
-                    rhs[v] = ce + gu
-                    heap, size, p = _update_vertex(v, g, rhs, key, inopen, heap, size, cols,
-                                                   target, km, hmode)
+                val = steps[k] * (cu + cost[v]) * 0.5 + gu
+                # Only a real improvement counts: lowering rhs by rounding noise would reopen
+                # a settled cell and, through it, every cell settled from it.
+                if v != source and _below(val, rhs[v]):
+                    rhs[v] = val
+                    heap, size, p = _update_vertex(v, r + drs[k], c + dcs[k], g, rhs, key,
+                                                   heap, size, tr, tc, km, hmode)
                     updated += 1
                     pushed += p
         else:
-            # Underconsistent: raise u to inf; every cell whose rhs came through u recomputes.
+            # Underconsistent: raise u to inf; every cell whose rhs came through u recomputes
+            # (u's own rhs does not depend on g(u), so it stays).
             g_old = g[u]
             g[u] = _INF
             for k in range(nsteps):
-                ce = _edge(cost, rows, cols, r, c, drs[k], dcs[k], steps[k], corner_cutting)
-                if ce == _INF:
+                if not (bits >> k) & 1:
                     continue
                 v = u + drs[k] * cols + dcs[k]
-                if v != source and rhs[v] == ce + g_old:
-                    rhs[v] = _best_rhs(v, g, cost, rows, cols, drs, dcs, steps, corner_cutting)
-                    heap, size, p = _update_vertex(v, g, rhs, key, inopen, heap, size, cols,
-                                                   target, km, hmode)
+                if v != source and rhs[v] == steps[k] * (cu + cost[v]) * 0.5 + g_old:
+                    rhs[v] = _best_rhs(v, g, cost, masks, cols, drs, dcs, steps)
+                    heap, size, p = _update_vertex(v, r + drs[k], c + dcs[k], g, rhs, key,
+                                                   heap, size, tr, tc, km, hmode)
                     updated += 1
                     pushed += p
-            if u != source:
-                rhs[u] = _best_rhs(u, g, cost, rows, cols, drs, dcs, steps, corner_cutting)
-            heap, size, p = _update_vertex(u, g, rhs, key, inopen, heap, size, cols, target, km,
-                                           hmode)
-            updated += 1
+            heap, size, p = _update_vertex(u, r, c, g, rhs, key, heap, size, tr, tc, km, hmode)
             pushed += p
     return heap, size, expanded, updated, pushed
 
 
 @nb.njit(cache=True)
-def extract_path(g, cost, rows, cols, drs, dcs, steps, corner_cutting, source, target):
+def _next_cell(g, cost, masks, cols, drs, dcs, steps, u):
+    """The neighbour of ``u`` minimising ``c + g`` and that step's cost; ``(-1, inf)`` when
+    every neighbour is at ``inf``."""
+    best = _INF
+    best_ce = _INF
+    bv = -1
+    bits = masks[u]
+    cu = cost[u]
+    for k in range(drs.shape[0]):
+        if (bits >> k) & 1:
+            v = u + drs[k] * cols + dcs[k]
+            ce = steps[k] * (cu + cost[v]) * 0.5
+            val = ce + g[v]
+            if val < best:
+                best = val
+                best_ce = ce
+                bv = v
+    if best == _INF:
+        return -1, _INF
+    return bv, best_ce
+
+
+@nb.njit(cache=True)
+def extract_path(g, cost, masks, cols, drs, dcs, steps, source, target):
     """Greedy walk from ``target`` to ``source``: each step goes to the neighbour
     minimising ``c + g`` (never to ``g = inf``). Returns ``(flat cells, cost)``, or an empty
     array and ``inf`` when the walk fails."""
-    n = rows * cols
+    n = g.shape[0]
     out = np.empty(n, np.int64)
     out[0] = target
     k = 1
@@ -336,28 +431,70 @@ def extract_path(g, cost, rows, cols, drs, dcs, steps, corner_cutting, source, t
     while u != source:
         if k >= n:
             return out[:0], _INF
-        r = u // cols
-        c = u - r * cols
-        best = _INF
-        best_ce = _INF
-        bv = -1
-        for d in range(drs.shape[0]):
-            ce = _edge(cost, rows, cols, r, c, drs[d], dcs[d], steps[d], corner_cutting)
-            if ce == _INF:
-                continue
-            v = u + drs[d] * cols + dcs[d]
-            val = ce + g[v]
-            if val < best:
-                best = val
-                best_ce = ce
-                bv = v
-        if bv < 0 or best == _INF:
+        v, ce = _next_cell(g, cost, masks, cols, drs, dcs, steps, u)
+        if v < 0:
             return out[:0], _INF
-        total += best_ce
-        u = bv
+        total += ce
+        u = v
         out[k] = u
         k += 1
     return out[:k], total
+
+
+@nb.njit(cache=True)
+def agent_step(cells, blocked, base, g, rhs, key, heap, size, cost, masks, rows, cols, drs,
+               dcs, steps, corner_cutting, hmode, source, target, km, agent, expected):
+    """One step of the D* Lite main loop for an agent at flat cell ``agent``.
+
+    Writes the sensed cells (``cells`` (N, 2) ``(row, col)``, ``blocked`` (N,) bool; a
+    freed cell gets its ``base`` cost) and, when a cost changed or the agent is not where
+    the last step sent it (``expected``), moves the search's target to the agent (``k_m``
+    grows by ``h(target, agent)``), repairs the edge costs and runs ComputeShortestPath, as
+    the paper does only after a change. Then picks the agent's next cell.
+
+    Returns ``(heap, size, target, km, next, expanded, updated, pushed, replanned)``;
+    ``next`` is -1 when the goal is unreachable, -2 when a cell is outside the grid, and
+    ``agent`` itself at the goal.
+    """
+    changed = np.empty(cells.shape[0], np.int64)
+    n = 0
+    for i in range(cells.shape[0]):
+        r = cells[i, 0]
+        c = cells[i, 1]
+        if r < 0 or r >= rows or c < 0 or c >= cols:
+            return heap, size, target, km, -2, 0, 0, 0, False
+        u = r * cols + c
+        val = _INF if blocked[i] else base[u]
+        if cost[u] != val:
+            cost[u] = val
+            changed[n] = u
+            n += 1
+    expanded = updated = pushed = 0
+    replanned = n > 0 or agent != expected
+    if replanned:
+        if agent != target:
+            tr = target // cols
+            ar = agent // cols
+            km += _heur(tr, target - tr * cols, ar, agent - ar * cols, hmode)
+            target = agent
+        if n > 0:
+            heap, size, updated, pushed = update_cells_kernel(
+                changed[:n], g, rhs, key, heap, size, cost, masks, rows, cols, drs, dcs, steps,
+                corner_cutting, hmode, source, target, km)
+        heap, size, expanded, upd, psh = compute_shortest_path(
+            g, rhs, key, heap, size, cost, masks, cols, drs, dcs, steps, hmode, source, target,
+            km)
+        updated += upd
+        pushed += psh
+        if rhs[agent] == _INF:
+            return heap, size, target, km, -1, expanded, updated, pushed, True
+    if agent == source:
+        nxt = agent
+    else:
+        # Between changes the agent walks down the g values the last search left exact
+        # along its path (the paper's main loop), without moving the search's target.
+        nxt, _ = _next_cell(g, cost, masks, cols, drs, dcs, steps, agent)
+    return heap, size, target, km, nxt, expanded, updated, pushed, replanned
 
 
 # -- shared Python layer ------------------------------------------------------------------------
@@ -409,12 +546,15 @@ class _Incremental(GridPlanner):
         self._base = np.where(np.isfinite(self._cost), self._cost, 1.0)
         self._drs, self._dcs, self._steps = self.rule.arrays()
         self._cc = bool(self.rule.corner_cutting)
+        self._masks = np.zeros(rows * cols, np.uint8)
+        refresh_masks(self._masks, np.arange(rows * cols), self._cost, rows, cols, self._drs,
+                      self._dcs, self._steps, self._cc)
         n = rows * cols
         self._g = np.full(n, np.inf)
         self._rhs = np.full(n, np.inf)
-        self._key = np.zeros((n, 2))
-        self._inopen = np.zeros(n, np.uint8)
-        self._heap = np.empty((1024, 3))
+        # Per cell the key of its live queue entry; NaN (equal to nothing) when it has none.
+        self._key = np.full((n, 2), np.nan)
+        self._heap = heap_new(1024)
         self._size = 0
         self._km = 0.0
         self._ready = False
@@ -423,11 +563,27 @@ class _Incremental(GridPlanner):
 
     def _start_search(self, source: int, target: int) -> None:
         self._source, self._target = source, target
+        # The agent's cell; the search's target catches up with it before the next search.
+        self._agent = target
         self._rhs[source] = 0.0
+        sr, sc = divmod(source, self._cols)
+        tr, tc = divmod(target, self._cols)
         self._heap, self._size, _ = _update_vertex(
-            source, self._g, self._rhs, self._key, self._inopen, self._heap, self._size,
-            self._cols, target, self._km, self._hmode)
+            source, sr, sc, self._g, self._rhs, self._key, self._heap, self._size, tr, tc,
+            self._km, self._hmode)
         self._ready = True
+
+    def _sync_target(self) -> None:
+        """Move the search's target to the agent; ``k_m`` grows by ``h(target, agent)``.
+
+        Deferred from the moves to the next change or search, as in the paper's main loop:
+        between searches no key is computed, so ``k_m`` only needs to have grown by then.
+        """
+        if self._agent != self._target:
+            r0, c0 = divmod(self._target, self._cols)
+            r1, c1 = divmod(self._agent, self._cols)
+            self._km += _heur(r0, c0, r1, c1, self._hmode)
+            self._target = self._agent
 
     # -- the map ----------------------------------------------------------------------------
 
@@ -463,11 +619,17 @@ class _Incremental(GridPlanner):
     def _apply(self, flat: np.ndarray, values: np.ndarray) -> None:
         changed = flat[self._cost[flat] != values]
         self._cost[flat] = values
-        if not self._ready or len(changed) == 0:
+        if len(changed) == 0:
             return
+        if not self._ready:
+            refresh_masks(self._masks, _blocks(np.ascontiguousarray(changed), self._rows,
+                                               self._cols), self._cost, self._rows,
+                          self._cols, self._drs, self._dcs, self._steps, self._cc)
+            return
+        self._sync_target()
         self._heap, self._size, updated, pushed = update_cells_kernel(
-            np.ascontiguousarray(changed), self._g, self._rhs, self._key, self._inopen,
-            self._heap, self._size, self._cost, self._rows, self._cols, self._drs, self._dcs,
+            np.ascontiguousarray(changed), self._g, self._rhs, self._key, self._heap,
+            self._size, self._cost, self._masks, self._rows, self._cols, self._drs, self._dcs,
             self._steps, self._cc, self._hmode, self._source, self._target, self._km)
         self._pending_updated += int(updated)
         self._pending_pushed += int(pushed)
@@ -533,10 +695,11 @@ class _Incremental(GridPlanner):
     def _search(self, s_point: np.ndarray, g_point: np.ndarray, reverse: bool
                 ) -> GridPlanResult:
         t0 = time.perf_counter()
+        self._sync_target()
         self._heap, self._size, expanded, updated, pushed = compute_shortest_path(
-            self._g, self._rhs, self._key, self._inopen, self._heap, self._size, self._cost,
-            self._rows, self._cols, self._drs, self._dcs, self._steps, self._cc, self._hmode,
-            self._source, self._target, self._km)
+            self._g, self._rhs, self._key, self._heap, self._size, self._cost, self._masks,
+            self._cols, self._drs, self._dcs, self._steps, self._hmode, self._source,
+            self._target, self._km)
         extra = {"expanded": int(expanded), "updated": int(updated) + self._pending_updated,
                  "heap_size": int(self._size)}
         generated = int(pushed) + self._pending_pushed
@@ -545,9 +708,8 @@ class _Incremental(GridPlanner):
             plan = CellPlan(Status.NO_PATH, np.empty((0, 2), np.int64), math.inf,
                             int(expanded), generated, extra=extra)
         else:
-            flat, cost = extract_path(self._g, self._cost, self._rows, self._cols, self._drs,
-                                      self._dcs, self._steps, self._cc, self._source,
-                                      self._target)
+            flat, cost = extract_path(self._g, self._cost, self._masks, self._cols, self._drs,
+                                      self._dcs, self._steps, self._source, self._target)
             if len(flat) == 0:  # pragma: no cover - the search invariants rule this out
                 raise RuntimeError("incremental search left an inconsistent path")
             if reverse:
@@ -562,10 +724,17 @@ class DStarLite(_Incremental):
 
     The search runs backwards from the goal, so after the agent moves and cells change,
     :meth:`replan` repairs only the part of the search that the changes affect. Keys use
-    the key modifier ``k_m`` (``k_m += h(s_last, s_start)`` after each move) instead of
-    re-sorting the queue, and the queue is a heap with lazy deletion. The core loop is
-    compiled (numba); the instance keeps ``g``, ``rhs`` and the queue between calls, so
-    unlike the other grid planners it is stateful: do not share one between agents.
+    the key modifier ``k_m`` (``k_m += h(s_last, s_start)`` at the first change or replan
+    after moves) instead of re-sorting the queue, and the queue is a heap with lazy
+    deletion. The core loop is compiled (numba); the instance keeps ``g``, ``rhs`` and the
+    queue between calls, so unlike the other grid planners it is stateful: do not share one
+    between agents.
+
+    Two ways to drive it: :meth:`update_cells` / :meth:`move_to` / :meth:`replan`, which
+    validate their input and return full results, or :meth:`step`, one compiled call per
+    step of a navigation loop (sensed cells in, next cell out; what
+    :func:`gridbridge.navigate` uses), with :meth:`path_cells`, :attr:`g_values` and
+    :attr:`rhs_values` to look at the plan.
 
     It is not in :data:`gridbridge.PLANNERS`: its constructor needs the goal, while
     registered planners are built as ``cls(grid)``.
@@ -630,7 +799,8 @@ class DStarLite(_Incremental):
         super().__init__(grid, connectivity=connectivity, corner_cutting=corner_cutting)
         self._setup(costs, heuristic)
         self._goal_point, self._goal = self._point(goal, "goal")
-        self.position: np.ndarray | None = None
+        self._position: np.ndarray | None = None
+        self._expected = -1  # the cell the last step() sent the agent to
 
     @property
     def goal_cell(self) -> tuple[int, int]:
@@ -638,9 +808,33 @@ class DStarLite(_Incremental):
         return divmod(self._goal, self._cols)
 
     @property
+    def position(self) -> np.ndarray | None:
+        """The agent's current world point, ``(x, y)`` (``None`` before the first
+        :meth:`plan`); after :meth:`step`, its cell's centre."""
+        if self._position is None and self._ready:
+            self._position = self.grid.cell_to_world(divmod(self._agent, self._cols))[0]
+        return self._position
+
+    @position.setter
+    def position(self, point: np.ndarray) -> None:
+        self._position = point
+
+    @property
     def cell(self) -> tuple[int, int] | None:
         """``(row, col)`` of the agent (``None`` before the first :meth:`plan`)."""
-        return None if not self._ready else divmod(self._target, self._cols)
+        return None if not self._ready else divmod(self._agent, self._cols)
+
+    @property
+    def g_values(self) -> np.ndarray:
+        """The cost-to-goal estimates ``g`` in cells (``inf`` where unknown or unreachable):
+        float array (rows, cols) (a copy)."""
+        return self._g.reshape(self._rows, self._cols).copy()
+
+    @property
+    def rhs_values(self) -> np.ndarray:
+        """The one-step lookahead values ``rhs`` in cells: float array (rows, cols) (a
+        copy)."""
+        return self._rhs.reshape(self._rows, self._cols).copy()
 
     def plan(self, start: Any) -> GridPlanResult:
         """Plan from world point ``start`` (the first call starts the search; a later call
@@ -655,7 +849,8 @@ class DStarLite(_Incremental):
 
     def move_to(self, cell_or_point: Any) -> None:
         """Move the agent to a free cell (a pair of ints, ``(row, col)``) or world point (a
-        pair with any float); ``k_m`` grows by the heuristic distance moved.
+        pair with any float). ``k_m`` grows by the heuristic distance moved at the next
+        change or replan.
 
         Raises
         ------
@@ -671,11 +866,83 @@ class DStarLite(_Incremental):
         else:
             p = cell_or_point
         p, s = self._point(p, "position")
-        r0, c0 = divmod(self._target, self._cols)
-        r1, c1 = divmod(s, self._cols)
-        self._km += _heur(r0, c0, r1, c1, self._hmode)
-        self._target = s
+        self._agent = s
         self.position = p
+
+    def step(self, cell: Any, cells: Any = None, blocked: Any = None) -> AgentStep:
+        """One step of the paper's main loop, for a navigation loop: the agent is at
+        ``cell`` and has just sensed ``cells``; returns where to go next.
+
+        The changed costs are repaired and the plan recomputed only when a sensed cell
+        differs from the planner's map or the agent is not at the cell the previous step
+        named; otherwise the agent keeps walking down the ``g`` values. The whole step is
+        one compiled call with no per-cell checks beyond the grid's bounds, so it costs a few
+        microseconds plus the search's own work; :meth:`update_cells`, :meth:`move_to` and
+        :meth:`replan` are the validated, result-building equivalents.
+
+        Parameters
+        ----------
+        cell : (int, int)
+            ``(row, col)`` of the agent, a free cell on the planner's map (the start cell
+            on the first call, which starts the search).
+        cells : int array_like of shape (N, 2), optional
+            ``(row, col)`` of sensed cells.
+        blocked : bool array_like of shape (N,), optional
+            Their state: blocked (cost ``inf``) or free (their original cost).
+
+        Returns
+        -------
+        AgentStep
+            ``next_cell`` (the agent's cell itself at the goal, ``None`` when the goal is
+            unreachable on the map), ``expanded`` and ``updated`` (this step's counters, as
+            in :meth:`replan`) and ``replanned`` (whether a search ran).
+
+        Raises
+        ------
+        InvalidQueryError
+            For a sensed cell outside the grid, or a first ``cell`` that is outside or
+            blocked.
+        """
+        r, c = int(cell[0]), int(cell[1])
+        u = r * self._cols + c
+        if not self._ready:
+            self._point(self.grid.cell_to_world((r, c))[0], "start")
+            self._start_search(self._goal, u)
+            self._expected = -1
+        if cells is None:
+            cells, blocked = _NO_CELLS, _NO_FLAGS
+        elif not (isinstance(cells, np.ndarray) and cells.dtype == np.int64 and cells.ndim == 2
+                  and isinstance(blocked, np.ndarray) and blocked.dtype == np.bool_):
+            cells = np.asarray(cells, np.int64).reshape(-1, 2)
+            blocked = np.broadcast_to(np.asarray(blocked, np.bool_), len(cells))
+        (self._heap, self._size, self._target, self._km, nxt, expanded, updated, pushed,
+         replanned) = agent_step(
+            cells, blocked, self._base, self._g, self._rhs, self._key, self._heap, self._size,
+            self._cost, self._masks, self._rows, self._cols, self._drs, self._dcs, self._steps,
+            self._cc, self._hmode, self._source, self._target, self._km, u, self._expected)
+        if nxt == -2:
+            raise InvalidQueryError(f"a sensed cell is outside the grid of shape "
+                                    f"{self.grid.shape}")
+        self._agent = u
+        self._position = None  # the agent's cell centre, built when asked for
+        if self._pending_updated:
+            updated += self._pending_updated
+            self._pending_updated = self._pending_pushed = 0
+        if nxt < 0:
+            self._expected = -1
+            return AgentStep(None, expanded, updated, replanned)
+        self._expected = nxt
+        return AgentStep(divmod(nxt, self._cols), expanded, updated, replanned)
+
+    def path_cells(self) -> np.ndarray:
+        """The agent's current plan as ``(row, col)`` cells, agent first (empty when the
+        goal is unreachable): the greedy descent of ``g`` that :meth:`step` follows, valid
+        after a :meth:`step` or :meth:`replan`."""
+        if not self._ready:
+            raise InvalidQueryError("call plan(start) or step(cell) first")
+        flat, _ = extract_path(self._g, self._cost, self._masks, self._cols, self._drs,
+                               self._dcs, self._steps, self._source, self._agent)
+        return flat_to_cells(flat, self._cols)
 
     def replan(self) -> GridPlanResult:
         """Repair the plan after moves and map changes; the path from the current position."""

@@ -35,9 +35,7 @@ from polyplan.errors import InvalidQueryError
 from polyplan.result import Status
 
 from .astar import H_MANHATTAN, H_OCTILE, best_first
-from .dstar_lite import DStarLite, compute_shortest_path, extract_path, update_cells_kernel
-from .dstar_lite import _edge as _dstar_edge
-from .dstar_lite import _heur as _dstar_heur
+from .dstar_lite import DStarLite
 from .grid import OccupancyGrid
 from .moves import MovementRule
 from .realtime import RTAAStar, refresh_masks
@@ -47,6 +45,9 @@ __all__ = ["navigate", "Navigation", "MapChange", "Frame", "animate", "NAV_PLANN
 
 #: The planners :func:`navigate` accepts.
 NAV_PLANNERS = ("dstar_lite", "astar", "rtaa")
+
+_NO_CELLS = np.empty((0, 2), np.int64)
+_NO_FLAGS = np.empty(0, np.bool_)
 
 
 @dataclass(frozen=True)
@@ -166,125 +167,49 @@ def _path_ok(masks, offsets, path, i0):
     return True
 
 
-@nb.njit(cache=True)
-def _dstar_next(g, cost, rows, cols, drs, dcs, steps, corner_cutting, u):
-    """D* Lite's move: the neighbour minimising ``c + g`` (-1 when every one is at inf)."""
-    r = u // cols
-    c = u - r * cols
-    best = np.inf
-    bv = -1
-    for d in range(drs.shape[0]):
-        ce = _dstar_edge(cost, rows, cols, r, c, drs[d], dcs[d], steps[d], corner_cutting)
-        if ce == np.inf:
-            continue
-        v = u + drs[d] * cols + dcs[d]
-        val = ce + g[v]
-        if val < best:
-            best = val
-            bv = v
-    return bv if best < np.inf else -1
-
-
 class _DStarAdapter:
-    """D* Lite, driven step by step through its compiled kernels.
-
-    As in the paper's main loop, the robot moves to the neighbour minimising ``c + g``, and
-    ``k_m += h(s_last, s_start)`` and ComputeShortestPath run only after a change of the
-    map. Only the next step is extracted unless frames are recorded (then the whole path). The
-    planner's public methods validate every point and cell and build a full result per
-    call; here the robot's cells are known to be valid, so the loop calls
-    :func:`~gridbridge.dstar_lite.update_cells_kernel`,
-    :func:`~gridbridge.dstar_lite.compute_shortest_path` and
-    :func:`~gridbridge.dstar_lite.extract_path` on the planner's state directly (several
-    times less overhead per step than ``update_cells`` + ``move_to`` + ``replan``).
-    """
+    """D* Lite through :meth:`~gridbridge.DStarLite.step`: one compiled call per step, which
+    repairs and replans only after a change of the map (the paper's main loop) and otherwise
+    names the next cell down the ``g`` values. The whole plan is extracted only when frames
+    are recorded."""
 
     def __init__(self, known, goal_point, rule, full_path=False, **_):
         self.p = DStarLite(known, goal_point, connectivity=rule.connectivity,
                            corner_cutting=rule.corner_cutting)
         self.full_path = full_path
-        self.started = False
-        self.dirty = True
-        self.pending_updated = 0
+        self.cells = _NO_CELLS
+        self.blocked = _NO_FLAGS
 
     def update(self, cells, blocked):
-        p = self.p
-        flat = cells[:, 0] * p._cols + cells[:, 1]
-        values = p._base[flat]
-        values[blocked] = np.inf
-        if not self.started:
-            p._cost[flat] = values
-            self.dirty = True
-            return
-        changed = flat[p._cost[flat] != values]
-        if len(changed) == 0:
-            return
-        p._cost[flat] = values
-        p._heap, p._size, upd, _ = update_cells_kernel(
-            np.ascontiguousarray(changed), p._g, p._rhs, p._key, p._inopen, p._heap, p._size,
-            p._cost, p._rows, p._cols, p._drs, p._dcs, p._steps, p._cc, p._hmode, p._source,
-            p._target, p._km)
-        self.pending_updated += int(upd)
-        self.dirty = True
+        # Handed to the next step(), which writes them in the same compiled call.
+        self.cells, self.blocked = cells, blocked
 
     def plan(self, cell):
-        p = self.p
-        s = cell[0] * p._cols + cell[1]
-        if not self.started:
-            res = p.plan(tuple(p.grid.cell_to_world(cell)[0]))  # starts the search
-            self.started = True
-            self.dirty = False
-            ex = res.stats.extra
-            path = res.cells if res.status is Status.SOLVED else None
-            return path, int(ex["expanded"]), int(ex["updated"]), True
-        expanded = updated = 0
-        did = False
-        if self.dirty:
-            r0, c0 = divmod(p._target, p._cols)
-            p._km += _dstar_heur(r0, c0, cell[0], cell[1], p._hmode)
-            p._target = s
-            ox, oy = p.grid.origin
-            res = p.grid.resolution
-            p.position = np.array([ox + (cell[1] + 0.5) * res, oy + (cell[0] + 0.5) * res])
-            p._heap, p._size, expanded, updated, _ = compute_shortest_path(
-                p._g, p._rhs, p._key, p._inopen, p._heap, p._size, p._cost, p._rows, p._cols,
-                p._drs, p._dcs, p._steps, p._cc, p._hmode, p._source, p._target, p._km)
-            updated = int(updated) + self.pending_updated
-            self.pending_updated = 0
-            self.dirty = False
-            did = True
-        if did and math.isinf(p._rhs[s]):
-            return None, int(expanded), updated, did  # rhs(start) = inf: no path
-        # Without a change k_m and the search's target lag behind the robot (the paper
-        # updates them only before ComputeShortestPath); the g values along the path stay
-        # exact, so the robot keeps following argmin c + g.
-        path = self._path(s)
-        if path is None and not did:  # pragma: no cover - ruled out by the invariants
-            self.dirty = True
-            return self.plan(cell)
-        return path, int(expanded), updated, did
-
-    def _path(self, s):
-        p = self.p
-        if self.full_path or s == p._source:
-            flat, _ = extract_path(p._g, p._cost, p._rows, p._cols, p._drs, p._dcs, p._steps,
-                                   p._cc, p._source, s)
+        st = self.p.step(cell, self.cells, self.blocked)
+        self.cells, self.blocked = _NO_CELLS, _NO_FLAGS
+        if st.next_cell is None:
+            return None, st.expanded, st.updated, st.replanned
+        if self.full_path:
+            path = self.p.path_cells()
         else:
-            v = _dstar_next(p._g, p._cost, p._rows, p._cols, p._drs, p._dcs, p._steps, p._cc, s)
-            if v < 0:
-                return None
-            return np.array([divmod(s, p._cols), divmod(v, p._cols)], np.int64)
-        return np.column_stack(np.divmod(flat, p._cols)).astype(np.int64)
+            path = ((cell[0], cell[1]), st.next_cell)
+        return path, st.expanded, st.updated, st.replanned
 
     def values(self):
-        return self.p._g.reshape(self.p.grid.shape).copy()
+        return self.p.g_values
 
     def rhs(self):
-        return self.p._rhs.reshape(self.p.grid.shape).copy()
+        return self.p.rhs_values
 
 
 class _AStarAdapter:
-    def __init__(self, known, goal_point, rule, **_):
+    """Repeated A* from scratch on the known map, run only when the current path is blocked
+    (or at the start). The path is checked only after the map changed (an unchanged map
+    keeps it valid), with one compiled pass over its remaining steps, and only the next
+    step is handed out unless frames are recorded: the same per-step economy as the D* Lite
+    adapter, so the two differ by their searches."""
+
+    def __init__(self, known, goal_point, rule, full_path=False, **_):
         self.blocked = np.array(known.blocked)
         self.rule = rule
         t = MoveTable(self.blocked, rule)
@@ -294,21 +219,30 @@ class _AStarAdapter:
         _, gc = known.check_point(goal_point, "goal")
         self.goal = gc[0] * self.cols + gc[1]
         self.h = H_OCTILE if rule.connectivity == 8 else H_MANHATTAN
+        self.full_path = full_path
         self.path = None  # flat cells of the current plan
+        self.i = 0  # the robot's index on it
+        self.dirty = True
         self.last = (np.empty(0), np.empty(0, np.int64))
 
     def update(self, cells, blocked):
         self.blocked[cells[:, 0], cells[:, 1]] = blocked
         refresh_masks(self.masks, self.blocked, self.cols, cells[:, 0] * self.cols + cells[:, 1],
                       self.drs, self.dcs, bool(self.rule.corner_cutting))
+        self.dirty = True
 
     def plan(self, cell):
         u = cell[0] * self.cols + cell[1]
-        if self.path is not None:
-            idx = np.flatnonzero(self.path == u)
-            if len(idx) and _path_ok(self.masks, self.offsets, self.path, int(idx[0])):
-                self.path = self.path[int(idx[0]):]
+        path = self.path
+        if path is not None:
+            # The robot took the step it was given (or bumped and stayed).
+            if self.i + 1 < len(path) and path[self.i + 1] == u:
+                self.i += 1
+            if path[self.i] == u and (not self.dirty
+                                      or _path_ok(self.masks, self.offsets, path, self.i)):
+                self.dirty = False
                 return self._cells(), 0, 0, False
+        self.dirty = False
         if self.blocked[divmod(self.goal, self.cols)]:
             self.path = None
             return None, 0, 0, True
@@ -320,10 +254,15 @@ class _AStarAdapter:
             self.path = None
             return None, int(n_exp), 0, True
         self.path = trace_parents(parent, self.goal)
+        self.i = 0
         return self._cells(), int(n_exp), 0, True
 
     def _cells(self):
-        return np.column_stack(np.divmod(self.path, self.cols)).astype(np.int64)
+        path, i, cols = self.path, self.i, self.cols
+        if not self.full_path:
+            nxt = path[min(i + 1, len(path) - 1)]
+            return (divmod(int(path[i]), cols), divmod(int(nxt), cols))
+        return np.column_stack(np.divmod(path[i:], cols)).astype(np.int64)
 
     def values(self):
         g, closed = self.last
@@ -333,11 +272,23 @@ class _AStarAdapter:
 
 
 class _RTAAAdapter:
+    """RTAA*, one bounded look-ahead per step.
+
+    A look-ahead never sees the whole map, so it cannot tell a far goal from an unreachable
+    one: with the goal cut off, the agent would wander its component, raising ``h``, until
+    the step budget ran out. So whenever the learned ``h`` of the agent's cell passes a
+    threshold (first twice the initial distance, then doubling), the adapter checks whether
+    the goal is still in the agent's free component of the known map, and answers no path
+    when it is not. A learned ``h`` only grows that far when the agent is trapped or the
+    detour is long, and the doubling keeps the O(cells) check to a few calls per run.
+    """
+
     def __init__(self, known, goal_point, rule, lookahead=16, **_):
         self.p = RTAAStar(known, lookahead=lookahead, connectivity=rule.connectivity,
                           corner_cutting=rule.corner_cutting)
         _, self.goal = known.check_point(goal_point, "goal")
         self.goal_point = goal_point
+        self.check_at = None
 
     def update(self, cells, blocked):
         for flag in (True, False):
@@ -347,10 +298,18 @@ class _RTAAAdapter:
                 if not flag:
                     # Freed cells can make the learned h inadmissible: start learning anew.
                     self.p.reset()
+                    self.check_at = None
 
     def plan(self, cell):
         if self.p._blocked[self.goal]:
             return None, 0, 0, True
+        h = self.p.learned_h(cell, self.goal)
+        if self.check_at is None:
+            self.check_at = 2.0 * h + 2.0
+        elif h > self.check_at:
+            if not self.p.reachable(cell, self.goal):
+                return None, 0, 0, True
+            self.check_at *= 2.0
         nxt, plan, n = self.p.step(cell, self.goal)
         if nxt is None:
             return None, n, 0, True
@@ -423,8 +382,10 @@ def navigate(true_grid: OccupancyGrid, start: Any, goal: Any, *,
         robot senses at step ``t``. Cells under the robot are never blocked.
     max_steps : int, optional
         Loop iterations allowed (default ``4 * cells + 100``). D* Lite and A* stop with
-        ``NO_PATH`` as soon as the known map separates robot and goal; RTAA* only notices
-        when its look-ahead covers the robot's whole component, and may use up the budget.
+        ``NO_PATH`` as soon as the known map separates robot and goal. RTAA*'s look-ahead
+        cannot see that; it stops with ``NO_PATH`` once its learned ``h`` has grown past
+        twice the initial distance (then 4x, 8x, ...) and a check of the known map's free
+        components finds the goal cut off, so it notices later, after some wandering.
     connectivity, corner_cutting
         The movement rule.
     lookahead : int, default 16

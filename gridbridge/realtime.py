@@ -336,6 +336,19 @@ class _RealTime:
         refresh_masks(self._masks, self._blocked, self._cols, rc[:, 0] * self._cols + rc[:, 1],
                       self._drs, self._dcs, bool(self.rule.corner_cutting))
 
+    def reachable(self, cell: tuple[int, int], goal_cell: tuple[int, int]) -> bool:
+        """Whether ``goal_cell`` lies in the free component of ``cell`` (both ``(row, col)``)
+        on the current map: one labelling of the grid, O(cells)."""
+        return self._connected((int(cell[0]), int(cell[1])),
+                               (int(goal_cell[0]), int(goal_cell[1])))
+
+    def learned_h(self, cell: tuple[int, int], goal_cell: tuple[int, int]) -> float:
+        """The current heuristic of ``cell`` towards ``goal_cell`` (both ``(row, col)``), in
+        cells: the initial distance until a look-ahead raised it."""
+        cols = self._cols
+        return float(self._h_for(int(goal_cell[0]) * cols + int(goal_cell[1]))[
+            int(cell[0]) * cols + int(cell[1])])
+
     def _connected(self, a: tuple[int, int], b: tuple[int, int]) -> bool:
         # Under every movement rule the components are the 4-connected ones.
         labels, _ = ndimage.label(~self._blocked)

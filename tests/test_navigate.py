@@ -121,7 +121,7 @@ def test_dstar_lite_expands_less_than_repeated_astar():
     assert d.total_expanded < a.total_expanded
 
 
-@pytest.mark.parametrize("planner", ["dstar_lite", "astar"])
+@pytest.mark.parametrize("planner", NAV_PLANNERS)
 def test_no_path(planner):
     b = np.zeros((7, 7), bool)
     b[2:5, 2:5] = True
@@ -129,7 +129,14 @@ def test_no_path(planner):
     grid = OccupancyGrid(b)
     nav = navigate(grid, (0.5, 0.5), (3.5, 3.5), planner=planner, sensor_radius=1.5)
     assert nav.status is Status.NO_PATH and not nav.reached
-    assert nav.known.blocked[2:5, 2:5].sum() == 8
+    known = nav.known.blocked
+    assert not (known & ~b).any()  # it learned only true obstacles
+    # It stops as soon as its map proves the enclosure: the four orthogonal ring cells
+    # (without corner cutting the corners alone leave no way in), not necessarily all 8.
+    assert known[2, 3] and known[4, 3] and known[3, 2] and known[3, 4]
+    assert AStar(nav.known).query((0.5, 0.5), (3.5, 3.5)).status is Status.NO_PATH
+    # RTAA* finds out through its learned h, long before the default budget of 4 * 49 + 100.
+    assert len(nav.expanded) < 100
 
 
 @pytest.mark.parametrize("planner", NAV_PLANNERS)

@@ -395,3 +395,94 @@ def test_local_replan_expands_fewer_than_fresh_search(cls):
     assert res.stats.extra["updated"] > 0
     assert res.stats.extra["expanded"] < fresh.stats.expansions
     assert res.stats.extra["expanded"] < first.stats.extra["expanded"]
+
+
+# -- rounding -----------------------------------------------------------------
+
+def test_each_cell_settled_once_in_a_fresh_search():
+    """Lowering rhs by rounding noise would reopen settled cells; a fresh search (no
+    underconsistent cells) expands each cell exactly once."""
+    rng = np.random.default_rng(11)
+    blocked = rng.random((80, 80)) < 0.15
+    start, goal = (1, 1), (78, 70)
+    blocked[start] = blocked[goal] = False
+    blocked[3:6, 0:6] = True  # a detour near the start: a wide band of cells to settle
+    blocked[start] = False
+    planner = DStarLite(OccupancyGrid(blocked), centre(goal))
+    res = planner.plan(centre(start))
+    check_against(res, astar_cost(blocked, start, goal, 8, False), blocked, start, goal, 8,
+                  False)
+    settled = np.isfinite(planner.g_values).sum()
+    assert res.stats.expansions == settled
+
+
+# -- the agent-step API ------------------------------------------------------------------------
+
+def test_step_walks_optimally_while_sensing():
+    """step(): the next cell always starts a shortest path on the planner's current map,
+    path_cells() is one, and a replan happens only after a change or a detour."""
+    rng = np.random.default_rng(5)
+    truth = rng.random((40, 40)) < 0.3
+    start, goal = (0, 0), (39, 39)
+    truth[start] = truth[goal] = False
+    if not np.isfinite(astar_cost(truth, start, goal, 8, False)):  # pragma: no cover
+        pytest.skip("unsolvable seed")
+    known = np.zeros_like(truth)
+    planner = DStarLite(OccupancyGrid(known), centre(goal))
+    pos, n = start, 0
+    while pos != goal:
+        r0, c0 = pos
+        box = [(r, c) for r in range(max(r0 - 2, 0), min(r0 + 3, 40))
+               for c in range(max(c0 - 2, 0), min(c0 + 3, 40))]
+        cells = np.array(box, np.int64)
+        flags = truth[cells[:, 0], cells[:, 1]]
+        changed = bool((known[cells[:, 0], cells[:, 1]] != flags).any())
+        known[cells[:, 0], cells[:, 1]] = flags
+        st = planner.step(pos, cells, flags)
+        assert st.replanned == (changed or n == 0)
+        assert (planner.blocked == known).all()
+        expected = astar_cost(known, pos, goal, 8, False)
+        path = planner.path_cells()
+        assert tuple(path[0]) == pos and tuple(path[1]) == st.next_cell
+        total = sum(edge_cost(np.where(known, np.inf, 1.0), tuple(a), tuple(b), False)
+                    for a, b in zip(path[:-1], path[1:]))
+        assert total == pytest.approx(expected, abs=TOL)
+        pos = st.next_cell
+        n += 1
+        assert n < 40 * 40
+    st = planner.step(goal)
+    assert st.next_cell == goal and planner.cell == goal
+    # Moving off the path (not where step() sent the agent) forces a replan.
+    grid = OccupancyGrid(np.zeros((5, 5), bool))
+    p2 = DStarLite(grid, centre((4, 4)))
+    assert p2.step((0, 0)).next_cell == (1, 1)
+    st = p2.step((0, 4))
+    assert st.replanned and st.next_cell == (1, 4)
+    with pytest.raises(polyplan.InvalidQueryError, match="outside"):
+        p2.step((1, 4), [(9, 9)], [True])
+
+
+def test_step_reports_no_path():
+    blocked = np.zeros((5, 5), bool)
+    planner = DStarLite(OccupancyGrid(blocked), centre((4, 4)))
+    assert planner.step((0, 0)).next_cell == (1, 1)
+    wall = np.array([(r, 2) for r in range(5)], np.int64)
+    st = planner.step((1, 1), wall, np.ones(5, bool))
+    assert st.next_cell is None and st.replanned and st.expanded > 0
+    st = planner.step((1, 1), wall[2:3], np.zeros(1, bool))  # reopen one cell
+    assert st.next_cell == (2, 1)  # towards the gap at (2, 2); no corner cutting past (1, 2)
+    assert planner.replan().cost == pytest.approx(astar_cost(planner.blocked, (1, 1), (4, 4),
+                                                            8, False), abs=TOL)
+
+
+def test_update_before_first_plan():
+    """Cells changed before the search starts shape its first plan (move masks included)."""
+    blocked = np.zeros((6, 6), bool)
+    planner = DStarLite(OccupancyGrid(blocked), centre((5, 5)))
+    wall = [(r, 3) for r in range(5)]
+    planner.update_cells(wall, blocked=True)
+    res = planner.plan(centre((0, 0)))
+    cur = planner.blocked
+    assert cur[:5, 3].all()
+    check_against(res, astar_cost(cur, (0, 0), (5, 5), 8, False), cur, (0, 0), (5, 5), 8,
+                  False)
