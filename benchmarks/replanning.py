@@ -33,10 +33,10 @@ width about ``sqrt(length * d)``. So on open random maps D* Lite's total is one 
 regions (``D*max``), repeated A*'s total is about replans times the path length, and the
 ratio grows only slowly with the map size; where A*'s heuristic is poor (mazes, rooms, long
 detours around learned walls) A* floods large areas per replan and D* Lite wins by one to
-two orders of magnitude. Part of A*'s count on the larger random maps is rounding: its open
-list compares ``f`` exactly, so path costs that are equal but summed in different orders
-defeat its larger-``g`` tie-break and it fills much of the equal-``f`` region too (with a
-tolerant comparison, its totals on the 512² random maps drop by about 20x, to D* Lite's).
+two orders of magnitude. (An earlier A* compared ``f`` exactly in its open list; rounding
+then defeated its larger-``g`` tie-break, it filled the equal-``f`` regions too, and D* Lite
+looked 5-30x better on the 512² maps. With ``f`` equal within rounding, the honest picture is
+the one this script prints: D* Lite wins on the maze and ties or loses elsewhere.)
 
 Run::
 

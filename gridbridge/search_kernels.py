@@ -15,7 +15,7 @@ place: an improved node is pushed again and the stale entry is skipped when it s
 (lazy deletion), which is cheaper on grids than a decrease-key with a position map. Ties on
 ``f`` go to the larger ``g``: on open ground many cells share the optimal ``f``, and taking
 the deepest one first finishes along the path instead of widening the band of equal-``f``
-cells.
+cells. ``f`` values count as equal within rounding (see :func:`_first`).
 
 Goal cache. The field planners (wavefront, distance transform) compute a whole field per
 goal and keep the last few in a :class:`GoalCache`; a query reads the field and never
@@ -101,6 +101,27 @@ def heap_grow(heap):
 
 
 @nb.njit(cache=True, inline="always")
+def _first(f1, g1, f2, g2):
+    """Whether entry ``(f1, g1)`` leaves the open list before ``(f2, g2)``: smaller ``f``,
+    and on equal ``f`` larger ``g``.
+
+    ``f`` is equal within rounding: costs sum 1s and sqrt(2)s (or segment lengths) in
+    different orders along different paths, so mathematically equal ``f`` differ in their
+    last bits, and an exact comparison would let that noise, not ``g``, break the tie; A*
+    then widens the whole band of equal-``f`` cells instead of finishing along the path
+    (on open 512x512 maps, many times the expansions). The tolerance, ``1e-12`` of the
+    values, is far below the smallest difference of two distinct grid path costs
+    ``a + b sqrt(2)`` at these sizes (about ``1e-4``), so no true order changes.
+    """
+    tol = 1e-12 * (abs(f1) + abs(f2) + 1.0)
+    if f1 < f2 - tol:
+        return True
+    if f2 < f1 - tol:
+        return False
+    return g1 > g2
+
+
+@nb.njit(cache=True, inline="always")
 def heap_push(heap, size, f, g, node):
     """Insert ``(f, g, node)`` into a heap of ``size`` entries; returns the new size. Room is
     the caller's job (``size < len(heap)``, else :func:`heap_grow` first), because growing
@@ -109,7 +130,7 @@ def heap_push(heap, size, f, g, node):
     while i > 0:
         p = (i - 1) >> 1
         pf = heap[p, 0]
-        if f < pf or (f == pf and g > heap[p, 1]):
+        if _first(f, g, pf, heap[p, 1]):
             heap[i, 0] = pf
             heap[i, 1] = heap[p, 1]
             heap[i, 2] = heap[p, 2]
@@ -140,12 +161,11 @@ def heap_pop(heap, size):
             if child >= size:
                 break
             right = child + 1
-            if right < size and (heap[right, 0] < heap[child, 0]
-                                 or (heap[right, 0] == heap[child, 0]
-                                     and heap[right, 1] > heap[child, 1])):
+            if right < size and _first(heap[right, 0], heap[right, 1], heap[child, 0],
+                                       heap[child, 1]):
                 child = right
             cf = heap[child, 0]
-            if cf < f or (cf == f and heap[child, 1] > g):
+            if _first(cf, heap[child, 1], f, g):
                 heap[i, 0] = cf
                 heap[i, 1] = heap[child, 1]
                 heap[i, 2] = heap[child, 2]
