@@ -18,6 +18,9 @@ the medians over the queries of
 
 * D* Lite's largest single replan (``D*max``, expansions): most of its work is one or two
   big repairs,
+* repeated *backward* A* (``bA*exp``; from the goal to the robot, D* Lite's own search done
+  from scratch) and the ratios of its expansions and time to D* Lite's: what the reuse of
+  earlier searches saves, apart from the choice of search direction,
 
 and checks the targets: at 256² and above, D* Lite expands >= 5x fewer cells and takes >= 3x
 less time than repeated A*; the per-replan time after a local change is < 1 ms on 512².
@@ -117,10 +120,12 @@ def navigate_timed(grid, s, t, planner, radius, repeats):
 def run_query(grid, s, t, radius, repeats=3):
     d, d_times = navigate_timed(grid, s, t, "dstar_lite", radius, repeats)
     a, a_times = navigate_timed(grid, s, t, "astar", radius, repeats)
+    b, b_times = navigate_timed(grid, s, t, "backward_astar", radius, repeats)
     local = d_times[1:][d.sensed[1:] > 0]
     return {
-        "d_exp": d.total_expanded, "a_exp": a.total_expanded,
+        "d_exp": d.total_expanded, "a_exp": a.total_expanded, "b_exp": b.total_expanded,
         "d_time": float(d_times.sum()), "a_time": float(a_times.sum()),
+        "b_time": float(b_times.sum()),
         "d_local_ms": float(np.median(local)) * 1e3 if len(local) else 0.0,
         "d_cost": d.cost, "a_cost": a.cost,
         "a_replans": int(a.replanned.sum()), "steps": d.steps,
@@ -138,10 +143,13 @@ def summarise(label: str, rows: list[dict]) -> dict:
     med = {k: statistics.median(r[k] for r in rows) for k in rows[0]}
     exp_ratio = statistics.median(r["a_exp"] / max(r["d_exp"], 1) for r in rows)
     time_ratio = statistics.median(r["a_time"] / max(r["d_time"], 1e-12) for r in rows)
+    b_exp_ratio = statistics.median(r["b_exp"] / max(r["d_exp"], 1) for r in rows)
+    b_time_ratio = statistics.median(r["b_time"] / max(r["d_time"], 1e-12) for r in rows)
     print(f"{label:<16} {len(rows):>3} {med['steps']:>6.0f} {med['a_replans']:>7.0f} "
           f"{med['d_exp']:>10.0f} {med['a_exp']:>11.0f} {exp_ratio:>6.1f}x "
           f"{med['d_time'] * 1e3:>8.1f} {med['a_time'] * 1e3:>9.1f} {time_ratio:>6.1f}x "
-          f"{med['d_local_ms']:>8.3f} {med['d_max']:>7.0f}")
+          f"{med['d_local_ms']:>8.3f} {med['d_max']:>7.0f} {med['b_exp']:>11.0f} "
+          f"{b_exp_ratio:>6.1f}x {b_time_ratio:>6.1f}x")
     return {"exp_ratio": exp_ratio, "time_ratio": time_ratio, "local_ms": med["d_local_ms"]}
 
 
@@ -161,7 +169,8 @@ def main(argv=None) -> int:
 
     warm_up()
     print(f"{'map':<16} {'q':>3} {'steps':>6} {'A*repl':>7} {'D*exp':>10} {'A*exp':>11} "
-          f"{'ratio':>7} {'D*ms':>8} {'A*ms':>9} {'ratio':>7} {'D*loc ms':>8} {'D*max':>7}")
+          f"{'ratio':>7} {'D*ms':>8} {'A*ms':>9} {'ratio':>7} {'D*loc ms':>8} {'D*max':>7} "
+          f"{'bA*exp':>11} {'ratio':>7} {'t-ratio':>7}")
     results: dict[str, dict] = {}
     groups: dict[int, list[dict]] = {}
     for n in args.sizes:

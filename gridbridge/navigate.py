@@ -12,9 +12,11 @@ step
 4. the robot moves one cell along the plan.
 
 Planners: ``"dstar_lite"`` (:class:`~gridbridge.DStarLite`, repairing its search after
-each change), ``"astar"`` (repeated A* from scratch, run only when the current path is
-blocked on the robot's map, or at the start) and ``"rtaa"`` (:class:`~gridbridge.RTAAStar`,
-one bounded look-ahead per step). The result is a :class:`Navigation` record with the
+each change), ``"astar"`` (repeated A* from scratch from the robot to the goal, run only
+when the current path is blocked on the robot's map, or at the start),
+``"backward_astar"`` (the same, searching from the goal to the robot: what D* Lite does
+from scratch, so the two differ only by the reuse) and ``"rtaa"``
+(:class:`~gridbridge.RTAAStar`, one bounded look-ahead per step). The result is a :class:`Navigation` record with the
 trajectory, per-step counters and times, and the final known map; :func:`animate` draws a
 recorded run.
 """
@@ -44,7 +46,7 @@ from .search_kernels import MoveTable, trace_parents
 __all__ = ["navigate", "Navigation", "MapChange", "Frame", "animate", "NAV_PLANNERS"]
 
 #: The planners :func:`navigate` accepts.
-NAV_PLANNERS = ("dstar_lite", "astar", "rtaa")
+NAV_PLANNERS = ("dstar_lite", "astar", "backward_astar", "rtaa")
 
 _NO_CELLS = np.empty((0, 2), np.int64)
 _NO_FLAGS = np.empty(0, np.bool_)
@@ -209,6 +211,8 @@ class _AStarAdapter:
     step is handed out unless frames are recorded: the same per-step economy as the D* Lite
     adapter, so the two differ by their searches."""
 
+    backward = False
+
     def __init__(self, known, goal_point, rule, full_path=False, **_):
         self.blocked = np.array(known.blocked)
         self.rule = rule
@@ -246,14 +250,19 @@ class _AStarAdapter:
         if self.blocked[divmod(self.goal, self.cols)]:
             self.path = None
             return None, 0, 0, True
+        # Steps are allowed both ways, so a search from the goal gives the robot's path by
+        # following the parents from the robot.
+        src, dst = (self.goal, u) if self.backward else (u, self.goal)
         status, g, parent, order, n_exp, _ = best_first(
-            self.masks, self.cols, u, self.goal, self.offsets, self.drs, self.dcs, self.costs,
+            self.masks, self.cols, src, dst, self.offsets, self.drs, self.dcs, self.costs,
             self.h, -1)
         self.last = (g, order[:n_exp])  # the values field is built only when drawn
         if status != 0:
             self.path = None
             return None, int(n_exp), 0, True
-        self.path = trace_parents(parent, self.goal)
+        self.path = trace_parents(parent, dst)
+        if self.backward:
+            self.path = self.path[::-1].copy()
         self.i = 0
         return self._cells(), int(n_exp), 0, True
 
@@ -320,7 +329,16 @@ class _RTAAAdapter:
         return self.p.heuristic(self.goal_point) / self.p.grid.resolution
 
 
-_ADAPTERS = {"dstar_lite": _DStarAdapter, "astar": _AStarAdapter, "rtaa": _RTAAAdapter}
+class _BackwardAStarAdapter(_AStarAdapter):
+    """Repeated A* from the goal to the robot: the from-scratch counterpart of D* Lite's
+    backward search (same direction and heuristic target), replanned when the path is
+    blocked."""
+
+    backward = True
+
+
+_ADAPTERS = {"dstar_lite": _DStarAdapter, "astar": _AStarAdapter,
+             "backward_astar": _BackwardAStarAdapter, "rtaa": _RTAAAdapter}
 
 
 # -- the loop -----------------------------------------------------------------------------------
@@ -367,9 +385,9 @@ def navigate(true_grid: OccupancyGrid, start: Any, goal: Any, *,
         The real world (changed over time by ``changes``).
     start, goal : (float, float)
         World points in free cells of the true grid (and of ``known``).
-    planner : {"dstar_lite", "astar", "rtaa"}, default "dstar_lite"
-        See the module docstring; ``"astar"`` replans from scratch only when the current
-        path is blocked on the robot's map.
+    planner : {"dstar_lite", "astar", "backward_astar", "rtaa"}, default "dstar_lite"
+        See the module docstring; ``"astar"`` and ``"backward_astar"`` replan from scratch
+        only when the current path is blocked on the robot's map.
     sensor_radius : float, optional
         Sensing range in map units (default ``1.5 * resolution``: the 8 neighbours), at
         least one cell (``resolution``). With less than ``sqrt(2) * resolution`` the robot

@@ -90,7 +90,7 @@ def test_reaches_goal_in_unknown_terrain(planner, name):
     assert nav.cost >= optimal - 2 * grid.resolution  # cell centres vs exact end points
 
 
-@pytest.mark.parametrize("planner", ["dstar_lite", "astar"])
+@pytest.mark.parametrize("planner", ["dstar_lite", "astar", "backward_astar"])
 def test_known_map_gives_optimal_path(planner):
     grid = GRIDS["random40"]
     s, t = endpoints("random40", grid)
@@ -117,8 +117,11 @@ def test_dstar_lite_expands_less_than_repeated_astar():
         pytest.skip("no path on this seed")
     d = navigate(grid, s, t, planner="dstar_lite", sensor_radius=2.0)
     a = navigate(grid, s, t, planner="astar", sensor_radius=2.0)
-    assert d.reached and a.reached
+    b = navigate(grid, s, t, planner="backward_astar", sensor_radius=2.0)
+    assert d.reached and a.reached and b.reached
     assert d.total_expanded < a.total_expanded
+    # Against its own from-scratch counterpart (same search direction) the reuse is large.
+    assert 2 * d.total_expanded < b.total_expanded
 
 
 @pytest.mark.parametrize("planner", NAV_PLANNERS)
@@ -156,7 +159,7 @@ def test_door_closes(planner):
     assert direct.cost < nav.cost
 
 
-@pytest.mark.parametrize("planner", ["dstar_lite", "astar"])
+@pytest.mark.parametrize("planner", ["dstar_lite", "astar", "backward_astar"])
 def test_passage_opens_and_obstacle_appears(planner):
     b = np.zeros((9, 15), bool)
     b[:, 7] = True  # no way through at first
