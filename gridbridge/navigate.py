@@ -16,9 +16,9 @@ each change), ``"astar"`` (repeated A* from scratch from the robot to the goal, 
 when the current path is blocked on the robot's map, or at the start),
 ``"backward_astar"`` (the same, searching from the goal to the robot: what D* Lite does
 from scratch, so the two differ only by the reuse) and ``"rtaa"``
-(:class:`~gridbridge.RTAAStar`, one bounded look-ahead per step). The result is a :class:`Navigation` record with the
-trajectory, per-step counters and times, and the final known map; :func:`animate` draws a
-recorded run.
+(:class:`~gridbridge.RTAAStar`, one bounded look-ahead per step). The result is a
+:class:`Navigation` record with the trajectory, per-step counters and times, and the final
+known map; :func:`animate` draws a recorded run.
 """
 
 from __future__ import annotations
