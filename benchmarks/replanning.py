@@ -117,13 +117,17 @@ def navigate_timed(grid, s, t, planner, radius, repeats):
     return best, times
 
 
-def run_query(grid, s, t, radius, repeats=3):
+def run_query(grid, s, t, radius, repeats=3, backward=True):
     d, d_times = navigate_timed(grid, s, t, "dstar_lite", radius, repeats)
     a, a_times = navigate_timed(grid, s, t, "astar", radius, repeats)
-    b, b_times = navigate_timed(grid, s, t, "backward_astar", radius, repeats)
+    if backward:
+        b, b_times = navigate_timed(grid, s, t, "backward_astar", radius, repeats)
+    else:  # not measured: reported as nan
+        b, b_times = None, np.array([np.nan])
     local = d_times[1:][d.sensed[1:] > 0]
     return {
-        "d_exp": d.total_expanded, "a_exp": a.total_expanded, "b_exp": b.total_expanded,
+        "d_exp": d.total_expanded, "a_exp": a.total_expanded,
+        "b_exp": b.total_expanded if b is not None else np.nan,
         "d_time": float(d_times.sum()), "a_time": float(a_times.sum()),
         "b_time": float(b_times.sum()),
         "d_local_ms": float(np.median(local)) * 1e3 if len(local) else 0.0,
@@ -165,6 +169,8 @@ def main(argv=None) -> int:
     ap.add_argument("--repeats", type=int, default=3,
                     help="runs per navigation; per-step time = min over the runs")
     ap.add_argument("--seed", type=int, default=7)
+    ap.add_argument("--no-backward", action="store_true",
+                    help="skip repeated backward A* (tens of minutes on the maze and room maps)")
     args = ap.parse_args(argv)
 
     warm_up()
@@ -178,7 +184,8 @@ def main(argv=None) -> int:
         for m in range(args.random_maps):
             grid = random_map(n, args.density, args.seed + 100 * m + n)
             for s, t in pick_queries(grid, args.queries, args.seed + m):
-                rows.append(run_query(grid, s, t, args.radius, args.repeats))
+                rows.append(run_query(grid, s, t, args.radius, args.repeats,
+                                      not args.no_backward))
         results[f"random{n}"] = summarise(f"random{n}", rows)
         groups.setdefault(n, []).extend(rows)
     root = bench_dir() / "movingai"
@@ -187,7 +194,7 @@ def main(argv=None) -> int:
             print(f"(Moving AI maps not found under {root}; skipped)")
         for name in args.maps if root.is_dir() else []:
             grid = gridbridge.read_movingai(root / MOVINGAI[name])
-            rows = [run_query(grid, s, t, args.radius, args.repeats)
+            rows = [run_query(grid, s, t, args.radius, args.repeats, not args.no_backward)
                     for s, t in pick_queries(grid, args.queries, args.seed)]
             results[name] = summarise(name, rows)
             groups.setdefault(max(grid.shape), []).extend(rows)
