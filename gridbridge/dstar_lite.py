@@ -25,9 +25,9 @@ only when they differ by more than ``1e-12`` of their size: a relaxation that lo
 settled cell's ``rhs`` by noise would reopen it and, through it, every cell settled from it,
 and a recomputed ``rhs`` one ulp above ``g`` would raise a whole subtree.
 
-The priority queue is an array heap of ``(k1, k2, cell)`` rows (the layout, allocation and
-growth of :mod:`gridbridge.search_kernels`' open list; the order is its own, because ``k1``
-ties must be recognised within rounding) with lazy deletion: an entry is live only while
+The priority queue is :mod:`gridbridge.search_kernels`' open list (``k1`` equal within
+rounding, then the second value; rows hold ``(k1, -k2, cell)`` so that smaller ``k2``
+comes first) with lazy deletion: an entry is live only while
 its key equals the cell's recorded key (NaN for a cell that has no live entry), so a cell is
 never searched for inside the heap; a changed key pushes a fresh entry and the old one is
 dropped when it reaches the top. :func:`compute_shortest_path` (ComputeShortestPath),
@@ -60,7 +60,7 @@ from polyplan.result import Status
 
 from .grid import OccupancyGrid
 from .grid_planner import CellPlan, GridPlanner, GridPlanResult
-from .search_kernels import flat_to_cells, heap_grow, heap_new
+from .search_kernels import flat_to_cells, heap_grow, heap_new, heap_pop, heap_push
 
 __all__ = ["DStarLite", "AgentStep", "compute_shortest_path", "update_cells_kernel",
            "extract_path", "agent_step", "refresh_masks"]
@@ -149,57 +149,31 @@ def _before(a1, a2, b1, b2):
     return a2 < b2
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def _push(heap, size, k1, k2, node):
     """Insert ``(k1, k2, node)``; returns ``(heap, size)`` (a full heap is replaced by a
-    bigger copy)."""
+    bigger copy).
+
+    The open list of :mod:`gridbridge.search_kernels` already orders its rows by the first
+    value equal within rounding and then by the larger second one, so the row holds
+    ``-k2``: smaller ``k2`` first, as :func:`_before` orders keys (keys in the queue are
+    always finite: a cell is queued only while ``g`` and ``rhs`` differ).
+    """
     if size == heap.shape[0]:
         heap = heap_grow(heap)
-    i = size
-    while i > 0:
-        p = (i - 1) >> 1
-        if _before(k1, k2, heap[p, 0], heap[p, 1]):
-            heap[i, 0] = heap[p, 0]
-            heap[i, 1] = heap[p, 1]
-            heap[i, 2] = heap[p, 2]
-            i = p
-        else:
-            break
-    heap[i, 0] = k1
-    heap[i, 1] = k2
-    heap[i, 2] = node
-    return heap, size + 1
+    return heap, heap_push(heap, size, k1, -k2, node)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
+def _top(heap):
+    """``(k1, k2, cell)`` of the first entry of a non-empty heap."""
+    return heap[0, 0], -heap[0, 1], np.int64(heap[0, 2])
+
+
+@nb.njit(cache=True, inline="always")
 def _pop(heap, size):
     """Drop the top entry of a non-empty heap; returns the new size."""
-    size -= 1
-    if size > 0:
-        # The last entry sinks from the root: one write per level instead of a swap.
-        k1 = heap[size, 0]
-        k2 = heap[size, 1]
-        x = heap[size, 2]
-        i = 0
-        while True:
-            child = 2 * i + 1
-            if child >= size:
-                break
-            right = child + 1
-            if right < size and _before(heap[right, 0], heap[right, 1], heap[child, 0],
-                                        heap[child, 1]):
-                child = right
-            if _before(heap[child, 0], heap[child, 1], k1, k2):
-                heap[i, 0] = heap[child, 0]
-                heap[i, 1] = heap[child, 1]
-                heap[i, 2] = heap[child, 2]
-                i = child
-            else:
-                break
-        heap[i, 0] = k1
-        heap[i, 1] = k2
-        heap[i, 2] = x
-    return size
+    return heap_pop(heap, size)[2]
 
 
 @nb.njit(cache=True)
@@ -329,18 +303,16 @@ def compute_shortest_path(g, rhs, key, heap, size, cost, masks, cols, drs, dcs, 
     while True:
         # Drop stale entries (cell consistent again, or requeued with another key).
         while size > 0:
-            u = np.int64(heap[0, 2])
-            if heap[0, 0] == key[u, 0] and heap[0, 1] == key[u, 1]:
+            kt1, kt2, u = _top(heap)
+            if kt1 == key[u, 0] and kt2 == key[u, 1]:
                 break
             size = _pop(heap, size)
         if size == 0:
             break
-        kt1 = heap[0, 0]
-        kt2 = heap[0, 1]
+        kt1, kt2, u = _top(heap)
         ms = min(g[target], rhs[target])
         if not (_before(kt1, kt2, ms + km, ms) or _below(g[target], rhs[target])):
             break
-        u = np.int64(heap[0, 2])
         r = u // cols
         c = u - r * cols
         kn1, kn2 = _key_of(u, r, c, g, rhs, tr, tc, km, hmode)

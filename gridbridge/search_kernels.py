@@ -111,7 +111,8 @@ def _first(f1, g1, f2, g2):
     then widens the whole band of equal-``f`` cells instead of finishing along the path
     (on open 512x512 maps, many times the expansions). The tolerance, ``1e-12`` of the
     values, is far below the smallest difference of two distinct grid path costs
-    ``a + b sqrt(2)`` at these sizes (about ``1e-4``), so no true order changes.
+    ``a + b sqrt(2)`` at these sizes (about ``1e-4``), so no true order changes. ``f``
+    must be finite (every caller's is: costs and heuristics of reached cells).
     """
     tol = 1e-12 * (abs(f1) + abs(f2) + 1.0)
     if f1 < f2 - tol:
