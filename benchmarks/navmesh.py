@@ -45,6 +45,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from peers import ExtremityPeer
 
 import polyplan
 
@@ -56,28 +57,6 @@ def _timed(fn, *args, **kw):
     t0 = time.perf_counter()
     out = fn(*args, **kw)
     return out, time.perf_counter() - t0
-
-
-def _rings(pmap: polyplan.PolygonMap):
-    (poly,) = pmap.components
-    outer = np.asarray(poly.exterior.coords)[:-1]
-    holes = [np.asarray(r.coords)[:-1] for r in poly.interiors]
-    return outer, holes
-
-
-class ExtremityPeer:
-    """extremitypathfinder's PolygonEnvironment (as in benchmarks/polygon_peers.py)."""
-
-    def __init__(self, pmap: polyplan.PolygonMap) -> None:
-        from extremitypathfinder import PolygonEnvironment
-
-        outer, holes = _rings(pmap)
-        self.env = PolygonEnvironment()
-        self.env.store(outer.tolist(), [h.tolist() for h in holes], validate=False)
-
-    def query(self, s, t) -> float:
-        _, length = self.env.find_shortest_path(tuple(s), tuple(t), verify=False)
-        return float("inf") if length is None else float(length)
 
 
 def _maps(sizes, seed):

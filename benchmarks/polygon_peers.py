@@ -26,6 +26,7 @@ import statistics
 import time
 
 import numpy as np
+from peers import PEERS
 
 import polyplan
 
@@ -37,52 +38,6 @@ def _timed(fn, *args):
     t0 = time.perf_counter()
     out = fn(*args)
     return out, time.perf_counter() - t0
-
-
-def _rings(pmap: polyplan.PolygonMap) -> tuple[np.ndarray, list[np.ndarray]]:
-    """Boundary (CCW) and holes (CW) without closing points, as the peers want them."""
-    (poly,) = pmap.components  # random worlds have one free component
-    outer = np.asarray(poly.exterior.coords)[:-1]
-    holes = [np.asarray(r.coords)[:-1] for r in poly.interiors]
-    return outer, holes
-
-
-class ExtremityPeer:
-    name = "extremitypathfinder"
-
-    def __init__(self, pmap: polyplan.PolygonMap) -> None:
-        from extremitypathfinder import PolygonEnvironment
-
-        outer, holes = _rings(pmap)
-        self.env = PolygonEnvironment()
-        # store() also prepares the graph in this version.
-        self.env.store(outer.tolist(), [h.tolist() for h in holes], validate=False)
-
-    def query(self, s, t) -> float:
-        _, length = self.env.find_shortest_path(tuple(s), tuple(t), verify=False)
-        return float("inf") if length is None else float(length)
-
-
-class PyvisgraphPeer:
-    name = "pyvisgraph"
-
-    def __init__(self, pmap: polyplan.PolygonMap) -> None:
-        import pyvisgraph as vg
-
-        _, holes = _rings(pmap)
-        self.vg = vg
-        self.graph = vg.VisGraph()
-        # Obstacles lie strictly inside a convex box, so the unbounded plane gives the same
-        # shortest paths as the bounded map.
-        self.graph.build([[vg.Point(*p) for p in h] for h in holes], status=False)
-
-    def query(self, s, t) -> float:
-        path = self.graph.shortest_path(self.vg.Point(*s), self.vg.Point(*t))
-        pts = np.array([[p.x, p.y] for p in path])
-        return polyplan.path_length(pts)
-
-
-PEERS = {"extremitypathfinder": ExtremityPeer, "pyvisgraph": PyvisgraphPeer}
 
 
 def run(sizes, n_queries: int, peers: list[str], pyvisgraph_max: int, seed: int) -> list[dict]:

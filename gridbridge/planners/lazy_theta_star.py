@@ -14,13 +14,14 @@ The search kernel is :func:`gridbridge.planners.any_angle.any_angle_search`, sha
 Examples
 --------
 >>> import numpy as np
->>> from gridbridge import OccupancyGrid
->>> grid = OccupancyGrid(np.array([[0, 0, 0, 0],
-...                                [0, 1, 1, 0],
-...                                [0, 0, 0, 0]], bool))
->>> res = LazyThetaStar(grid).query((0.5, 0.5), (3.5, 2.5))
->>> res.cells.tolist(), round(res.length, 6)
-([[0, 0], [0, 3], [2, 3]], 5.0)
+>>> from gridbridge import OccupancyGrid, ThetaStar
+>>> wall = OccupancyGrid(np.array([[0, 0, 0, 0, 0, 0],
+...                                [0, 1, 1, 1, 1, 0],
+...                                [0, 0, 0, 0, 0, 0]], bool))
+>>> lazy = LazyThetaStar(wall).query((0.5, 0.5), (5.5, 2.5))
+>>> eager = ThetaStar(wall).query((0.5, 0.5), (5.5, 2.5))
+>>> lazy.length == eager.length, lazy.stats.extra, eager.stats.extra["los_checks"]
+(True, {'los_checks': 6, 'repairs': 1}, 7)
 """
 
 from __future__ import annotations

@@ -404,17 +404,6 @@ def test_movingai_variants_other_tools_write(tmp_path, variant):
     assert grid.blocked.astype(int).tolist() == [[0, 0, 0, 0], [0, 1, 1, 0], [0, 0, 0, 0]]
 
 
-@pytest.mark.parametrize("case", BAD_MAPS)
-def test_malformed_map_names_file_and_line(tmp_path, case):
-    content, line, what = BAD_MAPS[case]
-    path = tmp_path / f"{case}.map"
-    path.write_bytes(content if isinstance(content, bytes) else content.encode())
-    with pytest.raises(InvalidMapError) as exc:
-        read_movingai(path)
-    msg = str(exc.value)
-    assert f"{case}.map line {line}:" in msg and what in msg, msg
-
-
 def test_missing_files_are_map_errors(tmp_path):
     for read in (read_movingai, read_scenarios, read_ros,
                  lambda p: read_image(p, resolution=1.0)):
@@ -445,15 +434,19 @@ BAD_SCENS = {
 }
 
 
-@pytest.mark.parametrize("case", BAD_SCENS)
-def test_malformed_scenarios_name_file_and_line(tmp_path, case):
-    content, line, what = BAD_SCENS[case]
-    path = tmp_path / f"{case}.scen"
+MALFORMED = [(read_movingai, ".map", case, *BAD_MAPS[case]) for case in BAD_MAPS] + [
+    (read_scenarios, ".scen", case, *BAD_SCENS[case]) for case in BAD_SCENS]
+
+
+@pytest.mark.parametrize(("read", "suffix", "case", "content", "line", "what"), MALFORMED,
+                         ids=[f"{suffix}-{case}" for _, suffix, case, *_ in MALFORMED])
+def test_malformed_file_names_file_and_line(tmp_path, read, suffix, case, content, line, what):
+    path = tmp_path / f"{case}{suffix}"
     path.write_bytes(content if isinstance(content, bytes) else content.encode())
     with pytest.raises(InvalidMapError) as exc:
-        read_scenarios(path)
+        read(path)
     msg = str(exc.value)
-    assert f"{case}.scen line {line}:" in msg and what in msg, msg
+    assert f"{case}{suffix} line {line}:" in msg and what in msg, msg
 
 
 GOOD_PGM = b"P5\n4 2\n255\n" + PIXELS.tobytes()

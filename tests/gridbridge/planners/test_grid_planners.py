@@ -47,8 +47,21 @@ def rule_id(rule: tuple[int, bool]) -> str:
     return f"{rule[0]}conn{'-cut' if rule[1] else ''}"
 
 
+def under(rule: tuple[int, bool], grid, *classes):
+    """The planners ``classes`` on ``grid`` under the movement rule ``rule``."""
+    built = [cls(grid, connectivity=rule[0], corner_cutting=rule[1]) for cls in classes]
+    return built[0] if len(built) == 1 else built
+
+
 ALL_PLANNERS = (AStar, Dijkstra, JPS, Wavefront, DistanceTransform, BreadthFirst,
                 DepthFirst)
+
+
+def every_planner(rule: tuple[int, bool], grid):
+    """Each planner of ALL_PLANNERS that supports ``rule`` (JPS only the default), built."""
+    for cls in ALL_PLANNERS:
+        if cls is not JPS or rule == (8, False):
+            yield under(rule, grid, cls)
 
 
 def center(cell) -> tuple[float, float]:
@@ -166,6 +179,12 @@ def all_grids() -> dict[str, OccupancyGrid]:
 GRIDS = all_grids()
 
 
+@pytest.fixture(params=sorted(GRIDS))
+def grid(request):
+    """Each grid of the corpus in turn."""
+    return GRIDS[request.param]
+
+
 def pairs(grid: OccupancyGrid, k: int, seed: int = 0) -> list[tuple[tuple, tuple]]:
     """``k`` seeded (start cell, goal cell) pairs of free cells, plus the free corner cells
     and start == goal; unreachable pairs included."""
@@ -191,10 +210,8 @@ OPTIMAL_CASES = [(cls, rule) for cls, rules in OPTIMAL.items() for rule in rules
 
 @pytest.mark.parametrize("cls,rule", OPTIMAL_CASES,
                          ids=[f"{c.name}-{rule_id(r)}" for c, r in OPTIMAL_CASES])
-@pytest.mark.parametrize("grid_name", sorted(GRIDS))
-def test_optimal_cost_equals_csgraph(cls, rule, grid_name):
-    grid = GRIDS[grid_name]
-    planner = cls(grid, connectivity=rule[0], corner_cutting=rule[1])
+def test_optimal_cost_equals_csgraph(cls, rule, grid):
+    planner = under(rule, grid, cls)
     fields = {}
     for s, g in pairs(grid, 12):
         if g not in fields:
@@ -218,7 +235,7 @@ def test_optimal_cost_equals_csgraph(cls, rule, grid_name):
 def test_networkx_agrees(grid_name, rule):
     grid = GRIDS[grid_name]
     graph = grid.to_networkx(connectivity=rule[0], corner_cutting=rule[1])
-    planners = [cls(grid, connectivity=rule[0], corner_cutting=rule[1])
+    planners = [under(rule, grid, cls)
                 for cls, rules in OPTIMAL.items() if rule in rules]
     for s, g in pairs(grid, 8, seed=3):
         try:
@@ -260,30 +277,21 @@ def test_single_corner_depends_on_the_corner_rule():
         math.sqrt(2), abs=TOL)
 
 
-@pytest.mark.parametrize("rule", RULES, ids=rule_id)
-def test_double_corner_never_passed(rule):
-    grid = HANDMADE["double_corner_only"]
-    for cls in ALL_PLANNERS:
-        if cls is JPS and rule != (8, False):
-            continue
-        res = cls(grid, connectivity=rule[0], corner_cutting=rule[1]).query(
-            world(grid, (0, 0)), world(grid, (1, 1)))
-        assert res.status is Status.NO_PATH, cls.name
+# A diagonal between two blocked corners is never a move; an enclosed cell is neither
+# reached as a goal nor left as a start.
+SEALED = {"double_corner_only": [((0, 0), (1, 1))],
+          "goal_enclosed": [((0, 0), (2, 2)), ((2, 2), (4, 4))]}
 
 
 @pytest.mark.parametrize("rule", RULES, ids=rule_id)
-def test_enclosed_goal_is_no_path(rule):
-    grid = HANDMADE["goal_enclosed"]
-    for cls in ALL_PLANNERS:
-        if cls is JPS and rule != (8, False):
-            continue
-        planner = cls(grid, connectivity=rule[0], corner_cutting=rule[1])
-        res = planner.query(world(grid, (0, 0)), world(grid, (2, 2)))
-        assert res.status is Status.NO_PATH, cls.name
-        assert res.path.shape == (0, 2) and math.isinf(res.length) and math.isinf(res.cost)
-        # and the other way round: the enclosed cell is a start with no way out
-        res = planner.query(world(grid, (2, 2)), world(grid, (4, 4)))
-        assert res.status is Status.NO_PATH, cls.name
+@pytest.mark.parametrize("grid_name", sorted(SEALED))
+def test_sealed_ends_are_no_path(grid_name, rule):
+    grid = HANDMADE[grid_name]
+    for planner in every_planner(rule, grid):
+        for s, g in SEALED[grid_name]:
+            res = planner.query(world(grid, s), world(grid, g))
+            assert res.status is Status.NO_PATH, planner.name
+            assert res.path.shape == (0, 2) and math.isinf(res.length) and math.isinf(res.cost)
 
 
 @pytest.mark.parametrize("cls", ALL_PLANNERS, ids=lambda c: c.name)
@@ -363,10 +371,8 @@ def test_jps_finds_the_goal_inside_a_straight_scan_of_a_diagonal():
 
 
 @pytest.mark.parametrize("rule", RULES, ids=rule_id)
-@pytest.mark.parametrize("grid_name", sorted(GRIDS))
-def test_wavefront_hops_equal_bfs(grid_name, rule):
-    grid = GRIDS[grid_name]
-    planner = Wavefront(grid, connectivity=rule[0], corner_cutting=rule[1])
+def test_wavefront_hops_equal_bfs(grid, rule):
+    planner = under(rule, grid, Wavefront)
     optimal = {}
     for s, g in pairs(grid, 10, seed=1):
         hops = oracle_field(grid.blocked, rule, g, unweighted=True)
@@ -391,11 +397,8 @@ def test_wavefront_hops_equal_bfs(grid_name, rule):
 
 
 @pytest.mark.parametrize("rule", RULES, ids=rule_id)
-@pytest.mark.parametrize("grid_name", sorted(GRIDS))
-def test_breadth_first_has_the_fewest_steps_and_depth_first_a_valid_path(grid_name, rule):
-    grid = GRIDS[grid_name]
-    bfs = BreadthFirst(grid, connectivity=rule[0], corner_cutting=rule[1])
-    dfs = DepthFirst(grid, connectivity=rule[0], corner_cutting=rule[1])
+def test_breadth_first_has_the_fewest_steps_and_depth_first_a_valid_path(grid, rule):
+    bfs, dfs = under(rule, grid, BreadthFirst, DepthFirst)
     for s, g in pairs(grid, 10, seed=4):
         hops = oracle_field(grid.blocked, rule, g, unweighted=True)[s]
         cost = oracle_field(grid.blocked, rule, g)[s] * grid.resolution
@@ -446,11 +449,8 @@ def test_wavefront_is_not_flagged_optimal_and_can_be_longer():
 
 
 @pytest.mark.parametrize("rule", RULES, ids=rule_id)
-@pytest.mark.parametrize("grid_name", sorted(GRIDS))
-def test_distance_transform_field_equals_dijkstra_fields(grid_name, rule):
-    grid = GRIDS[grid_name]
-    dt = DistanceTransform(grid, connectivity=rule[0], corner_cutting=rule[1])
-    dj = Dijkstra(grid, connectivity=rule[0], corner_cutting=rule[1])
+def test_distance_transform_field_equals_dijkstra_fields(grid, rule):
+    dt, dj = under(rule, grid, DistanceTransform, Dijkstra)
     for _, g in pairs(grid, 3, seed=5):
         field = dt.field(world(grid, g))
         ref = oracle_field(grid.blocked, rule, g) * grid.resolution
@@ -486,7 +486,7 @@ def test_distance_transform_on_winding_rooms_equals_dijkstra(rule):
         blocked[door:door + 2, c] = False
     blocked[20:50, 30:33] = True
     grid = OccupancyGrid(blocked)
-    dt = DistanceTransform(grid, connectivity=rule[0], corner_cutting=rule[1])
+    dt = under(rule, grid, DistanceTransform)
     for g in [(0, 0), (69, 60), (35, 33), (40, 3)]:
         ours = dt.field(world(grid, g))
         ref = oracle_field(blocked, rule, g)

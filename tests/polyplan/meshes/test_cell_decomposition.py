@@ -37,6 +37,21 @@ def _roadmap_length(cd: CellDecomposition, s, t) -> float:
         return math.inf
 
 
+def _checked_queries(cd: CellDecomposition, pmap, pts, pairs):
+    """Query ``cd`` between the points of each index pair; check each answer against the
+    connectivity oracle and the networkx roadmap length, and yield the found ones."""
+    comp = component_of(pmap, pts)
+    for a, b in pairs:
+        s, t = tuple(pts[a].tolist()), tuple(pts[b].tolist())
+        res = cd.query(s, t)
+        if comp[a] != comp[b]:
+            assert res.status is Status.NO_PATH
+            continue
+        assert_path_valid(pmap, res, s, t)
+        assert res.length == pytest.approx(_roadmap_length(cd, s, t), rel=1e-9)
+        yield s, t, res
+
+
 @pytest.mark.parametrize("kind", ["trapezoidal", "triangulated"])
 @pytest.mark.parametrize("map_name", sorted(SMALL_MAPS))
 def test_paths_are_the_roadmaps_shortest(kind, map_name):
@@ -44,15 +59,7 @@ def test_paths_are_the_roadmaps_shortest(kind, map_name):
     cd = CellDecomposition(pmap, kind=kind)
     nodes = {tuple(p) for _, p in cd.graph.nodes(data="pos")}
     pts = pmap.sample_free(16, seed=11)
-    comp = component_of(pmap, pts)
-    for a in range(len(pts) - 1):
-        s, t = tuple(pts[a].tolist()), tuple(pts[a + 1].tolist())
-        res = cd.query(s, t)
-        if comp[a] != comp[a + 1]:
-            assert res.status is Status.NO_PATH
-            continue
-        assert_path_valid(pmap, res, s, t)
-        assert res.length == pytest.approx(_roadmap_length(cd, s, t), rel=1e-9)
+    for s, t, res in _checked_queries(cd, pmap, pts, [(a, a + 1) for a in range(15)]):
         # Between its ends the path runs through roadmap nodes only, and after the first
         # portal midpoint every second point is a centroid (the textbook zig-zag).
         inner = [tuple(p) for p in res.path[1:-1].tolist()]
@@ -68,11 +75,7 @@ def test_cluttered_map_and_budget():
     cd = CellDecomposition(pmap)
     assert cd.build_stats.extra["search_edges"] > 0
     pts = pmap.sample_free(6, seed=3)
-    for s, t in zip(pts[:3], pts[3:], strict=True):
-        s, t = tuple(s.tolist()), tuple(t.tolist())
-        res = cd.query(s, t)
-        assert_path_valid(pmap, res, s, t)
-        assert res.length == pytest.approx(_roadmap_length(cd, s, t), rel=1e-9)
+    assert len(list(_checked_queries(cd, pmap, pts, [(0, 3), (1, 4), (2, 5)]))) == 3
     res = cd.query(tuple(pts[0]), tuple(pts[3]), max_expansions=1)
     assert res.status is Status.BUDGET_EXHAUSTED
 
@@ -113,12 +116,5 @@ def test_inflated_robot_map():
     cd.mesh.validate()
     assert min(np.ptp(cd.mesh.vertices[c][:, 0]) for c in cd.mesh.cells) > pmap.tolerance
     pts = pmap.sample_free(12, seed=8)
-    comp = component_of(pmap, pts)
-    for a in range(0, len(pts), 2):
-        s, t = tuple(pts[a].tolist()), tuple(pts[a + 1].tolist())
-        res = cd.query(s, t)
-        if comp[a] != comp[a + 1]:
-            assert res.status is Status.NO_PATH
-            continue
-        assert_path_valid(pmap, res, s, t)
-        assert res.length == pytest.approx(_roadmap_length(cd, s, t), rel=1e-9)
+    found = list(_checked_queries(cd, pmap, pts, [(a, a + 1) for a in range(0, 12, 2)]))
+    assert found  # the robot's free space is one room: some pairs must connect

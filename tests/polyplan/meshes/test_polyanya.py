@@ -57,20 +57,21 @@ def test_equals_visibility_graph_on_random_worlds(k, seed):
         assert_same_length(res, best, RTOL)
 
 
-def _mesh_of(pmap, kind):
-    """The map's mesh of one kind: triangulated, merged triangulation or trapezoids."""
-    if kind == "trapezoidal":
-        return NavMesh.trapezoidal(pmap)
-    tri = NavMesh.triangulated(pmap)
-    return NavMesh.merged(tri) if kind == "merged" else tri
-
-
-@pytest.mark.parametrize("mesh_kind", ["triangulated", "trapezoidal", "merged"])
-def test_other_meshes(mesh_kind):
+@pytest.fixture(params=["triangulated", "trapezoidal", "merged"])
+def other_mesh(request):
+    """Polyanya on random_12_2 over a mesh of one kind (triangulated, merged triangulation
+    or trapezoids), with the map, the mesh and the visibility-graph reference."""
     pmap = get_map("random_12_2")
-    mesh = _mesh_of(pmap, mesh_kind)
-    pa = Polyanya(pmap, mesh=mesh)
-    vg = get_vg("random_12_2")
+    if request.param == "trapezoidal":
+        mesh = NavMesh.trapezoidal(pmap)
+    else:
+        tri = NavMesh.triangulated(pmap)
+        mesh = NavMesh.merged(tri) if request.param == "merged" else tri
+    return pmap, mesh, Polyanya(pmap, mesh=mesh), get_vg("random_12_2")
+
+
+def test_other_meshes(other_mesh):
+    _, _, pa, vg = other_mesh
     for s, t in get_queries("random_12_2"):
         assert_same_length(pa.query(s, t), vg.query(s, t), RTOL)
 
@@ -168,12 +169,8 @@ def test_start_within_the_tolerance_of_a_portal_or_vertex():
             assert_same_length(res, vg.query(a, b), RTOL)
 
 
-@pytest.mark.parametrize("mesh_kind", ["triangulated", "trapezoidal", "merged"])
-def test_ends_on_mesh_features_of_other_meshes(mesh_kind):
-    pmap = get_map("random_12_2")
-    mesh = _mesh_of(pmap, mesh_kind)
-    pa = Polyanya(pmap, mesh=mesh)
-    vg = get_vg("random_12_2")
+def test_ends_on_mesh_features_of_other_meshes(other_mesh):
+    pmap, mesh, pa, vg = other_mesh
     queries = mesh_point_queries(pmap, mesh, 10, seed=12)
     assert len(queries) >= 60
     for s, t in queries:
