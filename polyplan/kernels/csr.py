@@ -60,7 +60,9 @@ def _xy(base, extra, v):
     return extra.pos[v - nb_, 0], extra.pos[v - nb_, 1]
 
 
-@nb.njit(cache=True)
+# Inlined: a compiled call that returns the heap array costs reference counting on every
+# expansion (measured: a third of the search time on a 35k-node portal graph).
+@nb.njit(cache=True, inline="always")
 def _relax(u, gu, lo, hi, indices, weights, g, parent, closed, heap, size, tx, ty, base,
            extra, use_h):
     pushed = 0

@@ -25,12 +25,13 @@ import math
 import time
 from typing import Any, ClassVar
 
+import numba as nb
 import numpy as np
 
 from polyplan.core import BuildStats, Plan, Status
 from polyplan.errors import InvalidQueryError
+from polyplan.kernels.arrays import append
 from polyplan.maps import PolygonMap
-from polyplan.meshes.builders import cross
 from polyplan.meshes.navmesh import NavMesh
 from polyplan.meshes.portal_graph import PortalGraph, canonical
 from polyplan.planning import PolygonPlanner, register
@@ -39,14 +40,104 @@ from polyplan.planning.roadmap import make_roadmap
 __all__ = ["Funnel", "funnel"]
 
 
-def _near_segment(p: tuple[float, float], a: tuple[float, float], b: tuple[float, float],
-                  tol: float) -> bool:
+@nb.njit(cache=True, inline="always")
+def _cross(ox, oy, ax, ay, bx, by):
+    return (ax - ox) * (by - oy) - (ay - oy) * (bx - ox)
+
+
+@nb.njit(cache=True, inline="always")
+def _near_segment(px, py, ax, ay, bx, by, tol):
     """Whether point p lies within ``tol`` of the segment ab."""
-    ex, ey = b[0] - a[0], b[1] - a[1]
+    ex, ey = bx - ax, by - ay
     d2 = ex * ex + ey * ey
-    u = ((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / d2 if d2 > 0.0 else 0.0
+    u = ((px - ax) * ex + (py - ay) * ey) / d2 if d2 > 0.0 else 0.0
     u = min(1.0, max(0.0, u))
-    return math.hypot(p[0] - a[0] - u * ex, p[1] - a[1] - u * ey) <= tol
+    return math.hypot(px - ax - u * ex, py - ay - u * ey) <= tol
+
+
+@nb.njit(cache=True)
+def _pull(sx, sy, tx, ty, gates, tol):
+    """The funnel over ``gates`` (K, 2, 2) of (left, right) ends, compiled: the path's
+    points, shape (N, 2). See :func:`funnel`."""
+    # An end on a portal (within tol) sees that portal edge-on: the funnel from it would open
+    # to 180 degrees, where the cross products cannot tell the two sides apart (the far end
+    # of the portal then passes for a corner). The end lies in the cell past the portal as
+    # well, so the channel may start (or stop) there.
+    first, stop = 0, gates.shape[0]
+    while first < stop and _near_segment(sx, sy, gates[first, 0, 0], gates[first, 0, 1],
+                                         gates[first, 1, 0], gates[first, 1, 1], tol):
+        first += 1
+    while stop > first and _near_segment(tx, ty, gates[stop - 1, 0, 0], gates[stop - 1, 0, 1],
+                                         gates[stop - 1, 1, 0], gates[stop - 1, 1, 1], tol):
+        stop -= 1
+    n = stop - first + 2
+    # Point i of the funnel's input: the start (i = 0), the gates, the goal (i = n - 1).
+    lx = np.empty(n)
+    ly = np.empty(n)
+    rx = np.empty(n)
+    ry = np.empty(n)
+    lx[0] = rx[0] = sx
+    ly[0] = ry[0] = sy
+    lx[n - 1] = rx[n - 1] = tx
+    ly[n - 1] = ry[n - 1] = ty
+    for k in range(first, stop):
+        i = k - first + 1
+        lx[i], ly[i] = gates[k, 0, 0], gates[k, 0, 1]
+        rx[i], ry[i] = gates[k, 1, 0], gates[k, 1, 1]
+    tol2 = tol * tol
+    # The corners, as 2 * i + side (0 left, 1 right) of input point i: at most one per
+    # restart, and the guard bounds the restarts on degenerate input.
+    corners = np.zeros(n + 1, np.int64)
+    m = 1
+    ax, ay = sx, sy
+    lpx, lpy, rpx, rpy = sx, sy, sx, sy
+    apex_i = left_i = right_i = 0
+    i = 1
+    guard = 4 * n * n + 16
+    while i < n and guard > 0:
+        guard -= 1
+        # Right side: tighten, or the right side crosses the left and the left is the corner.
+        if _cross(ax, ay, rpx, rpy, rx[i], ry[i]) >= 0.0:
+            if ((ax - rpx) ** 2 + (ay - rpy) ** 2 <= tol2
+                    or (ax - rx[i]) ** 2 + (ay - ry[i]) ** 2 <= tol2
+                    or _cross(ax, ay, lpx, lpy, rx[i], ry[i]) < 0.0):
+                rpx, rpy, right_i = rx[i], ry[i], i
+            else:
+                corners = append(corners, m, 2 * left_i)
+                m += 1
+                ax, ay, apex_i = lpx, lpy, left_i
+                rpx, rpy = lpx, lpy
+                right_i = apex_i
+                i = apex_i + 1
+                continue
+        if _cross(ax, ay, lpx, lpy, lx[i], ly[i]) <= 0.0:
+            if ((ax - lpx) ** 2 + (ay - lpy) ** 2 <= tol2
+                    or (ax - lx[i]) ** 2 + (ay - ly[i]) ** 2 <= tol2
+                    or _cross(ax, ay, rpx, rpy, lx[i], ly[i]) > 0.0):
+                lpx, lpy, left_i = lx[i], ly[i], i
+            else:
+                corners = append(corners, m, 2 * right_i + 1)
+                m += 1
+                ax, ay, apex_i = rpx, rpy, right_i
+                lpx, lpy = rpx, rpy
+                left_i = apex_i
+                i = apex_i + 1
+                continue
+        i += 1
+    # Repeated corners (within tol) count once, and a last corner on the goal is the goal.
+    out = np.empty((m + 1, 2))
+    out[0, 0], out[0, 1] = sx, sy
+    k = 1
+    for j in range(1, m):
+        c = corners[j] >> 1
+        px, py = (rx[c], ry[c]) if corners[j] & 1 else (lx[c], ly[c])
+        if (px - out[k - 1, 0]) ** 2 + (py - out[k - 1, 1]) ** 2 > tol2:
+            out[k, 0], out[k, 1] = px, py
+            k += 1
+    if k > 1 and (out[k - 1, 0] - tx) ** 2 + (out[k - 1, 1] - ty) ** 2 <= tol2:
+        k -= 1
+    out[k, 0], out[k, 1] = tx, ty
+    return out[:k + 1].copy()
 
 
 def funnel(start: Any, goal: Any, portals: Any, *, tol: float = 0.0) -> np.ndarray:
@@ -77,65 +168,67 @@ def funnel(start: Any, goal: Any, portals: Any, *, tol: float = 0.0) -> np.ndarr
            [1. , 1. ],
            [2. , 1.5]])
     """
-    s = (float(start[0]), float(start[1]))
-    t = (float(goal[0]), float(goal[1]))
-    gates = [(tuple(left), tuple(right))
-             for left, right in np.asarray(portals, dtype=float).reshape(-1, 2, 2).tolist()]
-    # An end on a portal (within tol) sees that portal edge-on: the funnel from it would open
-    # to 180 degrees, where the cross products cannot tell the two sides apart (the far end
-    # of the portal then passes for a corner). The end lies in the cell past the portal as
-    # well, so the channel may start (or stop) there.
-    first, stop = 0, len(gates)
-    while first < stop and _near_segment(s, *gates[first], tol):
-        first += 1
-    while stop > first and _near_segment(t, *gates[stop - 1], tol):
-        stop -= 1
-    pts = [(s, s), *gates[first:stop], (t, t)]
-    tol2 = tol * tol
+    gates = np.ascontiguousarray(np.asarray(portals, dtype=float).reshape(-1, 2, 2))
+    return _pull(float(start[0]), float(start[1]), float(goal[0]), float(goal[1]), gates,
+                 float(tol))
 
-    def same(p, q) -> bool:
-        return (p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2 <= tol2
 
-    path = [s]
-    apex = left = right = s
-    apex_i = left_i = right_i = 0
-    i = 1
-    n = len(pts)
-    guard = 4 * n * n + 16
-    while i < n and guard > 0:
-        guard -= 1
-        lft, rgt = pts[i]
-        # Right side: tighten, or the right side crosses the left and the left is the corner.
-        if cross(apex, right, rgt) >= 0.0:
-            if same(apex, right) or same(apex, rgt) or cross(apex, left, rgt) < 0.0:
-                right, right_i = rgt, i
+@nb.njit(cache=True)
+def _channel_walk(portal_cells, portal_ends, ids, first_cell, last_cell, n_cells):
+    """The cells a portal sequence walks through and the (left, right) vertex ids of the
+    portals it crosses; the index in ``ids`` of a portal that does not fit, or -1."""
+    k = ids.shape[0]
+    walk = np.empty(k + 1, np.int64)
+    ends = np.empty((k, 2), np.int64)
+    walk[0] = first_cell
+    m = 0  # portals kept
+    # The cell between two consecutive portals is the one they share; a portal whose
+    # cells before and after are the same is touched (a tie of A*), not crossed.
+    for n in range(k):
+        p = ids[n]
+        c, d = portal_cells[p, 0], portal_cells[p, 1]
+        cur = walk[m]
+        if n + 1 < k:
+            e, f = portal_cells[ids[n + 1], 0], portal_cells[ids[n + 1], 1]
+            if (c == e and d == f) or (c == f and d == e):
+                nxt = d if cur == c else c
+            elif c == e or c == f:
+                nxt = c
+            elif d == e or d == f:
+                nxt = d
             else:
-                path.append(left)
-                apex, apex_i = left, left_i
-                left = right = apex
-                left_i = right_i = apex_i
-                i = apex_i + 1
-                continue
-        if cross(apex, left, lft) <= 0.0:
-            if same(apex, left) or same(apex, lft) or cross(apex, right, lft) > 0.0:
-                left, left_i = lft, i
-            else:
-                path.append(right)
-                apex, apex_i = right, right_i
-                left = right = apex
-                left_i = right_i = apex_i
-                i = apex_i + 1
-                continue
-        i += 1
-    path.append(t)
-    out = [path[0]]
-    for p in path[1:-1]:
-        if not same(p, out[-1]):
-            out.append(p)
-    if len(out) > 1 and same(out[-1], t):
-        out.pop()
-    out.append(t)
-    return np.array(out, dtype=float)
+                nxt = -1
+        else:
+            nxt = last_cell
+        if nxt == cur:
+            continue
+        if not ((cur == c and nxt == d) or (cur == d and nxt == c)):
+            return walk[:1].copy(), ends[:0].copy(), n
+        # Edge a -> b is counter-clockwise in c: leaving c, b is on the left.
+        a, b = portal_ends[p, 0], portal_ends[p, 1]
+        if cur == c:
+            ends[m, 0], ends[m, 1] = b, a
+        else:
+            ends[m, 0], ends[m, 1] = a, b
+        m += 1
+        walk[m] = nxt
+    # Cut loops (a cell entered twice): the channel must be a sleeve.
+    where = np.full(n_cells, -1, np.int64)
+    where[walk[0]] = 0
+    kept = 0
+    for j in range(1, m + 1):
+        cell = walk[j]
+        if where[cell] >= 0:
+            back = where[cell]
+            for gone in range(back + 1, kept + 1):
+                where[walk[gone]] = -1
+            kept = back
+        else:
+            kept += 1
+            walk[kept] = cell
+            ends[kept - 1] = ends[j - 1]
+            where[cell] = kept
+    return walk[:kept + 1].copy(), ends[:kept].copy(), -1
 
 
 @register
@@ -180,11 +273,10 @@ class Funnel(PolygonPlanner):
         t0 = time.perf_counter()
         self.mesh = NavMesh.for_planner(pmap, mesh)
         m = self.mesh
-        self._portal_cells = m.portals[:, [0, 2]].tolist()
-        self._portal_ends = m.portal_ends().tolist()
+        self._portal_cells = np.ascontiguousarray(m.portals[:, [0, 2]], dtype=np.int64)
+        self._portal_ends = np.ascontiguousarray(m.portal_ends(), dtype=np.int64)
         mids, cell_portals = m.portal_midpoints(), m.cell_portals()
-        edges = np.array([(p, q) for ps in cell_portals for a, p in enumerate(ps.tolist())
-                          for q in ps[a + 1:].tolist()], dtype=np.int64).reshape(-1, 2)
+        edges = m.portal_pairs()[:, 1:]
         self.graph = make_roadmap(mids, edges, kind="portal")
         self._portals = PortalGraph(mids, cell_portals, edges)
         self.build_stats = BuildStats.since(t0, nodes=len(mids), edges=len(edges),
@@ -211,44 +303,13 @@ class Funnel(PolygonPlanner):
         cells : list of int
         portals : ndarray of shape (K, 2, 2)
         """
-        v = self.mesh.vertices
-        k = len(portal_ids)
-        # The cell between two consecutive portals is the one they share; a portal whose
-        # cells before and after are the same is touched (a tie of A*), not crossed.
-        walk = [cells[0]]
-        crossed: list[tuple[np.ndarray, np.ndarray]] = []
-        for n, p in enumerate(portal_ids):
-            c, d = self._portal_cells[p]
-            if n + 1 < k:
-                both = {c, d} & set(self._portal_cells[portal_ids[n + 1]])
-                nxt = next(iter(both - {walk[-1]}), walk[-1]) if len(both) > 1 \
-                    else next(iter(both), -1)
-            else:
-                nxt = cells[1]
-            if nxt == walk[-1]:
-                continue
-            if {walk[-1], nxt} != {c, d}:
-                raise InvalidQueryError(f"portal {p} does not join cells {walk[-1]} and {nxt}; "
-                                        "give the portals A* crossed, in order")
-            a, b = self._portal_ends[p]
-            # Edge a -> b is counter-clockwise in c: leaving c, b is on the left.
-            crossed.append((v[b], v[a]) if walk[-1] == c else (v[a], v[b]))
-            walk.append(nxt)
-        # Cut loops (a cell entered twice): the channel must be a sleeve.
-        out_cells = [walk[0]]
-        out_ports: list[tuple[np.ndarray, np.ndarray]] = []
-        where = {walk[0]: 0}
-        for cell, lr in zip(walk[1:], crossed, strict=True):
-            if cell in where:
-                m = where[cell]
-                for gone in out_cells[m + 1:]:
-                    del where[gone]
-                out_cells, out_ports = out_cells[:m + 1], out_ports[:m]
-            else:
-                where[cell] = len(out_cells)
-                out_cells.append(cell)
-                out_ports.append(lr)
-        return out_cells, np.array(out_ports, dtype=float).reshape(-1, 2, 2)
+        ids = np.asarray(portal_ids, dtype=np.int64).reshape(-1)
+        walk, ends, bad = _channel_walk(self._portal_cells, self._portal_ends, ids,
+                                        int(cells[0]), int(cells[1]), self.mesh.n_cells)
+        if bad >= 0:
+            raise InvalidQueryError(f"portal {ids[bad]} does not join the cells before and "
+                                    "after it; give the portals A* crossed, in order")
+        return walk.tolist(), self.mesh.vertices[ends]
 
     def _plan(self, s: np.ndarray, t: np.ndarray, budget: int) -> Plan:
         if self.pmap.segments_free(s, t)[0]:

@@ -367,6 +367,7 @@ class NavMesh:
         flat, start = _cell_table(cells, len(v))
         flat, across = _adjacency(v, flat, start)
         self.vertices = v
+        self._flat, self._start = flat, start  # the cells as one table, for vector lookups
         self.cells = tuple(np.split(flat, start[1:-1])) if len(start) > 1 else ()
         self.neighbours = tuple(np.split(across, start[1:-1])) if len(start) > 1 else ()
         self.name = name
@@ -420,8 +421,10 @@ class NavMesh:
     def portal_ends(self) -> np.ndarray:
         """The vertex ids ``(a, b)`` of every portal, in the order of :attr:`portals` (the
         edge ``a -> b`` of the lower cell): int ndarray of shape (P, 2)."""
-        return np.array([self.edge(c, i) for c, i, _, _ in self.portals.tolist()],
-                        dtype=np.int64).reshape(-1, 2)
+        c, i = self.portals[:, 0], self.portals[:, 1]
+        lo = self._start[c]
+        n = self._start[c + 1] - lo
+        return np.stack([self._flat[lo + i], self._flat[lo + (i + 1) % n]], axis=1)
 
     def portal_midpoints(self) -> np.ndarray:
         """The midpoint of every portal, in the order of :attr:`portals`: ndarray of shape
@@ -438,11 +441,42 @@ class NavMesh:
 
     def cell_portals(self) -> list[np.ndarray]:
         """The portals of each cell, as increasing row numbers of :attr:`portals`."""
-        out: list[list[int]] = [[] for _ in range(self.n_cells)]
-        for k, (c, _, d, _) in enumerate(self.portals.tolist()):
-            out[c].append(k)
-            out[d].append(k)
-        return [np.array(ps, dtype=np.int64) for ps in out]
+        k = np.arange(len(self.portals), dtype=np.int64)
+        owner = np.concatenate([self.portals[:, 0], self.portals[:, 2]])
+        ids = np.concatenate([k, k])
+        order = np.lexsort((ids, owner))
+        counts = np.bincount(owner, minlength=self.n_cells)
+        return np.split(ids[order], np.cumsum(counts)[:-1]) if self.n_cells else []
+
+    def portal_pairs(self) -> np.ndarray:
+        """Every two portals of one cell: int ndarray of shape (M, 3) of rows ``(cell, p, q)``
+        with ``p < q`` row numbers of :attr:`portals` (the edges of a portal graph).
+
+        Examples
+        --------
+        >>> mesh = NavMesh([(0, 0), (2, 0), (2, 2), (0, 2), (1, 3)],
+        ...                [[0, 1, 2], [0, 2, 3], [3, 2, 4]])
+        >>> mesh.portal_pairs().tolist()
+        [[1, 0, 1]]
+        """
+        k = np.arange(len(self.portals), dtype=np.int64)
+        owner = np.concatenate([self.portals[:, 0], self.portals[:, 2]])
+        ids = np.concatenate([k, k])
+        order = np.lexsort((ids, owner))
+        owner, ids = owner[order], ids[order]
+        counts = np.bincount(owner, minlength=self.n_cells)
+        first = np.concatenate([[0], np.cumsum(counts)[:-1]])
+        rows = [np.empty((0, 3), np.int64)]
+        # Cells with the same number of portals at once: their portal lists are the rows of
+        # one matrix, and its column pairs are the cells' portal pairs.
+        for n in np.unique(counts[counts > 1]).tolist():
+            cells = np.flatnonzero(counts == n)
+            table = ids[first[cells][:, None] + np.arange(n)]
+            i, j = np.triu_indices(n, 1)
+            rows.append(np.stack([np.repeat(cells, len(i)), table[:, i].ravel(),
+                                  table[:, j].ravel()], axis=1))
+        out = np.concatenate(rows)
+        return out[np.lexsort((out[:, 2], out[:, 1], out[:, 0]))]
 
     def _edge_index(self, c: int, a: int, b: int) -> int:
         cell = self.cells[c]

@@ -22,6 +22,7 @@ import numpy as np
 
 from polyplan.core.result import Status
 from polyplan.kernels.csr import best_first, csr_from_edges
+from polyplan.kernels.paths import trace_parents
 
 __all__ = [
     "KINDS",
@@ -309,10 +310,8 @@ def search(
     status = Status.from_code(code)
     if status is not Status.SOLVED:
         return SearchOutcome(status, [], math.inf, int(exp), int(gen))
-    nodes = [int(target)]
-    while nodes[-1] != source:
-        nodes.append(int(parent[nodes[-1]]))
-    return SearchOutcome(Status.SOLVED, nodes[::-1], float(g[target]), int(exp), int(gen))
+    nodes = trace_parents(parent, int(target)).tolist()
+    return SearchOutcome(Status.SOLVED, nodes, float(g[target]), int(exp), int(gen))
 
 
 def distances_from(base: RoadmapArrays, source: int, *,

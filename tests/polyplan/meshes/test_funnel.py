@@ -206,3 +206,26 @@ def test_many_office_queries():
         res = fun.query(s, t)
         assert_path_valid(pmap, res, s, t)
         assert res.length >= vg.query(s, t).length * (1 - 1e-9)
+
+
+def test_channel_cuts_loops_and_rejects_portals_that_do_not_fit():
+    fun = Funnel(get_map("random_12_2"))
+    portals = fun.mesh.portals
+    # Portal k0 joins cells a and b, portal k1 joins b and a third cell c.
+    rows = portals.tolist()
+    k0, k1 = next((k0, k1) for k0, (_, _, b, _) in enumerate(rows)
+                  for k1, (c, _, d, _) in enumerate(rows) if k1 != k0 and b in (c, d))
+    a, b = int(portals[k0, 0]), int(portals[k0, 2])
+    cells, ends = fun.channel([a, b], [k0])
+    assert cells == [a, b] and ends.shape == (1, 2, 2)
+    # Into c and straight back (a tie of A*): the loop b -> c -> b is cut out.
+    looped, looped_ends = fun.channel([a, b], [k0, k1, k1])
+    assert looped == [a, b]
+    np.testing.assert_array_equal(looped_ends, ends)
+    # Leaving c, the portal's ends swap sides.
+    c = int(portals[k1, 2] if portals[k1, 0] == b else portals[k1, 0])
+    there = fun.channel([b, c], [k1])[1]
+    back = fun.channel([c, b], [k1])[1]
+    np.testing.assert_array_equal(there[0], back[0][::-1])
+    with pytest.raises(polyplan.InvalidQueryError, match=f"portal {k1} does not join"):
+        fun.channel([a, b], [k1])
