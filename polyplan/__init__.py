@@ -23,7 +23,14 @@ from polyplan.errors import (
     NoPathError,
     PolyplanError,
 )
-from polyplan.maps import EPS, PolygonMap, PrecisionWarning, SliverWarning, random_world
+from polyplan.maps import (
+    EPS,
+    GeographicWarning,
+    PolygonMap,
+    PrecisionWarning,
+    SliverWarning,
+    random_world,
+)
 from polyplan.planning import PLANNERS, PolygonPlanner, register, roadmap, shortest_path
 from polyplan.plotting import plot
 
@@ -64,6 +71,7 @@ __all__ = [
     "Polyanya",
     "PolygonMap",
     "PolygonPlanner",
+    "GeographicWarning",
     "PrecisionWarning",
     "PolyplanError",
     "SearchStats",

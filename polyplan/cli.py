@@ -3,9 +3,11 @@
 ``polyplan demo`` runs every registered planner on one query, polygon planners on the map
 and grid planners (:mod:`gridbridge`, shipped in the same distribution) on its
 rasterisation, and draws them all;
-``polyplan plan MAP --start X,Y --goal X,Y`` answers one query; ``polyplan maps`` lists the
-shipped maps. Bad input exits with status 2 and one line ``polyplan: error: ...`` on stderr;
-a query without a path exits with status 1.
+``polyplan plan MAP --start X,Y --goal X,Y`` (or ``--scen FILE --index K``) answers one
+query with any planner of either registry on any map the API reads (polygon maps, meshes,
+grids; a grid planner rasterises a polygon map at ``--resolution``, a polygon planner
+vectorises a grid); ``polyplan maps`` lists the shipped maps. Bad input exits with status 2
+and one line ``polyplan: error: ...`` on stderr; a query without a path exits with status 1.
 
 Examples
 --------
@@ -16,6 +18,7 @@ Examples
 from __future__ import annotations
 
 import argparse
+import inspect
 import json
 import math
 import os
@@ -47,7 +50,14 @@ DEMO_QUERIES: dict[str, tuple[tuple[float, float], tuple[float, float]]] = {
     "narrow_passage": ((1.0, 1.0), (19.0, 1.0)),  # through the 0.3-wide gap
 }
 
-_MAP_SUFFIXES = {".geojson": "geojson", ".json": "geojson", ".wkt": "wkt"}
+#: What each map file ending is read as: polygon maps (GeoJSON, WKT), navigation meshes
+#: (Polyanya ``.mesh``, Wavefront ``.obj``) and grids (Moving AI ``.map``, ROS ``map.yaml``,
+#: images, which need ``--resolution``).
+_MAP_SUFFIXES = {".geojson": "geojson", ".json": "geojson", ".wkt": "wkt", ".mesh": "mesh",
+                 ".obj": "obj", ".map": "movingai", ".yaml": "ros", ".yml": "ros",
+                 ".png": "image", ".pgm": "image", ".bmp": "image", ".tif": "image",
+                 ".tiff": "image", ".jpg": "image", ".jpeg": "image"}
+_FORMATS = "a .geojson/.json/.wkt, .mesh/.obj, .map, map.yaml or image file"
 
 
 class UsageError(Exception):
@@ -105,17 +115,27 @@ def _build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--out", default="demo_out", metavar="DIR",
                       help="directory for the figure (default: demo_out)")
     demo.add_argument("--map", default="office", dest="map_name", metavar="MAP",
-                      help="shipped map name or .geojson/.json/.wkt file (default: office)")
+                      help=f"shipped map name or {_FORMATS} (default: office)")
+    demo.add_argument("--resolution", type=float, default=None, metavar="R",
+                      help="cell size of an image map, in map units")
 
     plan = sub.add_parser("plan", help="plan one path",
                           description="Plan one path on a map. Write negative coordinates "
                                       "as --start=-1,2.")
     plan.add_argument("map_name", metavar="MAP",
-                      help="shipped map name (see 'polyplan maps') or .geojson/.json/.wkt file")
-    plan.add_argument("--start", type=_point, required=True, metavar="X,Y")
-    plan.add_argument("--goal", type=_point, required=True, metavar="X,Y")
+                      help=f"shipped map name (see 'polyplan maps') or {_FORMATS}")
+    plan.add_argument("--start", type=_point, metavar="X,Y", help="start point (world x, y)")
+    plan.add_argument("--goal", type=_point, metavar="X,Y", help="goal point (world x, y)")
+    plan.add_argument("--scen", type=Path, metavar="FILE",
+                      help="Moving AI .scen file: take start and goal from its query --index")
+    plan.add_argument("--index", type=int, default=0, metavar="K",
+                      help="query of --scen, counted from 0 (default: 0)")
     plan.add_argument("--planner", default="visibility_graph", metavar="NAME",
-                      help="registered planner (default: visibility_graph)")
+                      help="planner of polyplan's or gridbridge's registry "
+                           "(default: visibility_graph)")
+    plan.add_argument("--resolution", type=float, default=None, metavar="R",
+                      help="cell size: of an image map, or of the grid a grid planner "
+                           "rasterises a polygon map to")
     plan.add_argument("--radius", type=float, default=0.0, metavar="R",
                       help="robot radius: plan on the map inflated by R (default: 0)")
     plan.add_argument("--plot", type=Path, metavar="FILE", help="write a PNG of the path")
@@ -138,35 +158,92 @@ def _looks_like_file(name: str) -> bool:
     return path.suffix.lower() in _MAP_SUFFIXES or path.name != name or path.is_file()
 
 
-def _read_map_file(arg: str) -> PolygonMap:
+def _check_resolution(resolution: float | None, why: str) -> float:
+    if resolution is None:
+        raise UsageError(f"{why} needs --resolution R, the cell size in map units")
+    if not (math.isfinite(resolution) and resolution > 0):
+        raise UsageError(f"--resolution must be a finite number > 0, got {resolution:g}")
+    return resolution
+
+
+def _read_map_file(arg: str, resolution: float | None) -> Any:
+    """The map a file holds: a PolygonMap, a NavMesh or an OccupancyGrid."""
     path = Path(arg)
     kind = _MAP_SUFFIXES.get(path.suffix.lower())
     if kind is None:
-        raise UsageError(
-            f"cannot tell the format of map file {arg!r}; name it .geojson, .json or .wkt"
-        )
+        raise UsageError(f"cannot tell the format of map file {arg!r}; give {_FORMATS}")
     # A Path (not a str) tells the readers that this is a file, never inline text.
     if kind == "wkt":
         return PolygonMap.from_wkt(path)
-    return PolygonMap.from_geojson(path)
+    if kind == "geojson":
+        return PolygonMap.from_geojson(path)
+    if kind in ("mesh", "obj"):
+        from polyplan.meshes.navmesh import NavMesh
+
+        return NavMesh.from_polyanya(path) if kind == "mesh" else NavMesh.from_obj(path)
+    import gridbridge
+
+    if kind == "movingai":
+        return gridbridge.read_movingai(path)
+    if kind == "ros":
+        return gridbridge.read_ros(path)
+    return gridbridge.read_image(path, resolution=_check_resolution(
+        resolution, f"image map {arg!r}"))
 
 
-def _load_map(name: str) -> PolygonMap:
-    """A shipped map by name, or a map file by path."""
+def _load_map(name: str, resolution: float | None = None) -> Any:
+    """A shipped map by name, or a map file by path (PolygonMap, NavMesh or OccupancyGrid)."""
     if _looks_like_file(name):
-        return _read_map_file(name)
+        return _read_map_file(name, resolution)
     shipped = _shipped_names()
     if name not in shipped:
-        raise UsageError(
-            f"unknown map {name!r}; choose one of {shipped} or give a .geojson/.json/.wkt file"
-        )
+        raise UsageError(f"unknown map {name!r}; choose one of {shipped} or give {_FORMATS}")
     return datasets.load(name)
 
 
+def _as_polygon_map(world: Any) -> tuple[PolygonMap, Any]:
+    """The polygon map of a loaded map, and its mesh when it is a mesh (else None)."""
+    if isinstance(world, PolygonMap):
+        return world, None
+    from polyplan.meshes.navmesh import NavMesh
+
+    if isinstance(world, NavMesh):
+        return world.to_pmap(), world
+    import gridbridge
+
+    return gridbridge.vectorize(world), None
+
+
 def _planner_class(name: str) -> type:
-    if name not in PLANNERS:
-        raise UsageError(f"unknown planner {name!r}; choose one of {sorted(PLANNERS)}")
-    return PLANNERS[name]
+    if name in PLANNERS:
+        return PLANNERS[name]
+    import gridbridge
+
+    if name in gridbridge.PLANNERS:
+        return gridbridge.PLANNERS[name]
+    raise UsageError(f"unknown planner {name!r}; choose one of {sorted(PLANNERS)} (polygon "
+                     f"maps) or {sorted(gridbridge.PLANNERS)} (grids)")
+
+
+def _setting(cls: type, world: Any, radius: float, resolution: float | None) -> tuple[Any, Any]:
+    """The map ``cls`` plans on (the world converted as needed, inflated by ``radius``),
+    and the builder of the planner on it."""
+    import gridbridge
+
+    if issubclass(cls, gridbridge.GridPlanner):
+        if isinstance(world, gridbridge.OccupancyGrid):
+            grid = world.inflate(radius) if radius else world
+        else:
+            pmap, _ = _as_polygon_map(world)
+            grid = gridbridge.rasterize(pmap, _check_resolution(
+                resolution, f"grid planner {cls.name!r} on a polygon map"), robot_radius=radius)
+        return grid, cls
+    pmap, mesh = _as_polygon_map(world)
+    if radius:
+        pmap, mesh = pmap.inflate(radius), None
+    if mesh is not None and "mesh" in inspect.signature(cls).parameters:
+        return pmap, lambda m: cls(m, mesh=mesh)
+    return pmap, cls
 
 
 def _demo_query(pmap: PolygonMap, shipped: str | None) -> tuple[np.ndarray, np.ndarray]:
@@ -274,16 +351,37 @@ def _run(cls: type, pmap: PolygonMap, start: Any,
 def _warm_up(classes: Any) -> None:
     """Build and query every planner once on a tiny map, so that the timed runs measure the
     planners rather than the one-off loading of their compiled kernels."""
+    import gridbridge
+
     tiny = PolygonMap([(0, 0), (4, 0), (4, 4), (0, 4)], [[(1, 1), (3, 1), (3, 3), (1, 3)]])
+    grid = gridbridge.OccupancyGrid(np.zeros((4, 4), bool))
     for cls in classes:
         try:
-            cls(tiny).query((0.5, 0.5), (3.5, 3.5))
+            cls(grid if issubclass(cls, gridbridge.GridPlanner) else tiny).query((0.5, 0.5),
+                                                                                 (3.5, 3.5))
         except PolyplanError:
             pass  # the timed run reports the planner's error in its row
 
 
+def _checked_point(target: Any, point: Any, role: str) -> np.ndarray:
+    """The point as a float array, checked to lie in the free space of a map or a grid."""
+    if isinstance(target, PolygonMap):
+        return target.check_point(point, role)
+    return target.check_point(point, role)[0]  # a grid also gives the cell
+
+
+def _scenario_ends(path: Path, index: int) -> tuple[tuple[float, float], tuple[float, float]]:
+    import gridbridge
+
+    scens = gridbridge.read_scenarios(path)
+    if not 0 <= index < len(scens):
+        raise UsageError(f"--index {index} is out of range: {str(path)!r} holds "
+                         f"{len(scens)} queries, numbered 0 to {len(scens) - 1}")
+    return scens[index].start_point, scens[index].goal_point
+
+
 def _cmd_demo(args: argparse.Namespace) -> int:
-    pmap = _load_map(args.map_name)
+    pmap, _ = _as_polygon_map(_load_map(args.map_name, args.resolution))
     start, goal = _demo_query(pmap, None if _looks_like_file(args.map_name) else args.map_name)
     start = pmap.check_point(start, "start")
     goal = pmap.check_point(goal, "goal")
@@ -337,23 +435,32 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 
 def _cmd_plan(args: argparse.Namespace) -> int:
     cls = _planner_class(args.planner)
-    world = _load_map(args.map_name)
-    pmap = world.inflate(args.radius) if args.radius else world
+    if args.scen is not None:
+        if args.start is not None or args.goal is not None:
+            raise UsageError("give either --scen (with --index) or --start and --goal")
+        ends = _scenario_ends(args.scen, args.index)
+    elif args.start is None or args.goal is None:
+        raise UsageError("give --start X,Y and --goal X,Y (or --scen FILE --index K)")
+    else:
+        ends = (args.start, args.goal)
+    world = _load_map(args.map_name, args.resolution)
+    target, build = _setting(cls, world, args.radius, args.resolution)
     # Checked before the build, so a mistyped point costs nothing.
-    start = pmap.check_point(args.start, "start")
-    goal = pmap.check_point(args.goal, "goal")
-    planner, res, build_ms, query_ms = _run(cls, pmap, start, goal)
+    start, goal = (_checked_point(target, p, role) for p, role in zip(ends, ("start", "goal")))
+    _warm_up([cls])
+    planner, res, build_ms, query_ms = _run(build, target, start, goal)
     if args.plot is not None:
         # The real obstacles, not the inflated ones, show the clearance the radius buys.
-        title = world.name or Path(args.map_name).stem
+        shown, _ = _as_polygon_map(world)
+        title = shown.name or Path(args.map_name).stem
         if args.radius:
             title += f", robot radius {args.radius:g}"
-        _save_figure(world, [res], getattr(planner, "graph", None), args.plot, title)
+        _save_figure(shown, [res], getattr(planner, "graph", None), args.plot, title)
 
     if args.json:
         out = {
             "planner": res.planner,
-            "map": pmap.name or args.map_name,
+            "map": getattr(target, "name", "") or args.map_name,
             "start": start.tolist(),
             "goal": goal.tolist(),
             "radius": args.radius,

@@ -142,7 +142,9 @@ def load_grey(path: Path, data: bytes, *, average: bool
                 grey = np.asarray(img.convert("RGB"), dtype=np.float64).mean(axis=2) / 255.0
             else:
                 grey = np.asarray(img.convert("L"), dtype=np.float64) / 255.0
-    except (OSError, UnidentifiedImageError, ValueError, Image.DecompressionBombError) as exc:
+    # Pillow reports a broken chunk as a SyntaxError.
+    except (OSError, UnidentifiedImageError, ValueError, SyntaxError,
+            Image.DecompressionBombError) as exc:
         raise InvalidMapError(f"{where(path)}: cannot read the image: {exc}") from exc
     return np.clip(grey, 0.0, 1.0), alpha
 

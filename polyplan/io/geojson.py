@@ -64,6 +64,10 @@ def _load(source: str | Path | dict) -> tuple[Any, str, str, str]:
         raise InvalidMapError(
             f"{where(label, exc.lineno)}: not valid JSON: {exc.msg} (column {exc.colno})"
         ) from exc
+    except RecursionError as exc:
+        raise InvalidMapError(
+            f"{label}: JSON nested too deeply to read; a GeoJSON map nests a few levels "
+            "(collection, feature, geometry, rings, points)") from exc
 
 
 def _feature_lines(raw: str, count: int) -> list[int] | None:
@@ -93,9 +97,11 @@ def _shape(geom: Any, what: str) -> Any:
         raise InvalidMapError(f"{what} is missing or not a GeoJSON geometry object")
     try:
         return shape(geom)
-    except (AttributeError, KeyError, TypeError, ValueError, IndexError,
-            shapely.errors.GEOSException) as exc:
-        raise InvalidMapError(f"{what} is not a GeoJSON geometry: {exc}") from exc
+    except (AttributeError, KeyError, TypeError, ValueError, IndexError, RecursionError,
+            shapely.errors.ShapelyError) as exc:
+        raise InvalidMapError(f"{what} is not a GeoJSON geometry: {exc}; a geometry's type "
+                              "is Polygon, MultiPolygon, ... with coordinates nested to "
+                              "match") from exc
 
 
 def _collection(data: dict, label: str, raw: str) -> tuple[Polygon, list[Any]]:

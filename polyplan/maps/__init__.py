@@ -8,9 +8,16 @@ codecs of :mod:`polyplan.io` (``PolygonMap.from_geojson``, ``from_wkt``).
 
 from __future__ import annotations
 
-from polyplan.maps.polygon_map import EPS, MIN_FEATURE, PolygonMap, PrecisionWarning, SliverWarning
+from polyplan.maps.polygon_map import (
+    EPS,
+    MIN_FEATURE,
+    GeographicWarning,
+    PolygonMap,
+    PrecisionWarning,
+    SliverWarning,
+)
 from polyplan.maps.random_world import random_world
 from polyplan.maps.segment_index import SegmentIndex
 
-__all__ = ["EPS", "MIN_FEATURE", "PolygonMap", "PrecisionWarning", "SegmentIndex", "SliverWarning",
-           "random_world"]
+__all__ = ["EPS", "MIN_FEATURE", "GeographicWarning", "PolygonMap", "PrecisionWarning",
+           "SegmentIndex", "SliverWarning", "random_world"]

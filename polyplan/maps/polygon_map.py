@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Sequence, Sized
 from functools import cached_property
 from pathlib import Path
 from typing import Any
@@ -80,6 +80,41 @@ class SliverWarning(UserWarning):
     >>> pmap.obstacles[0].area
     4.0
     """
+
+
+class GeographicWarning(UserWarning):
+    """A GeoJSON map's coordinates look like longitude and latitude: every coordinate within
+    +-180 and +-90, the extent under 5 degrees and under a twentieth of the coordinates'
+    size (a floor plan somewhere on Earth, not a local metric frame near its origin).
+    Lengths, radii and resolutions would then be in degrees, which are not even the same
+    unit on both axes; project the map to metres first (e.g. with pyproj or geopandas'
+    ``to_crs``, to the local UTM zone).
+
+    Examples
+    --------
+    >>> import warnings
+    >>> gj = {"type": "Polygon", "coordinates": [[[-122.4194, 37.7749], [-122.4190, 37.7749],
+    ...                                           [-122.4190, 37.7752], [-122.4194, 37.7752]]]}
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     plan = PolygonMap.from_geojson(gj)
+    >>> [w.category.__name__ for w in caught]
+    ['GeographicWarning']
+    """
+
+
+def _warn_if_geographic(pmap: PolygonMap) -> None:
+    xmin, ymin, xmax, ymax = pmap.bounds
+    size = max(abs(xmin), abs(xmax), abs(ymin), abs(ymax))
+    extent = max(xmax - xmin, ymax - ymin)
+    if (-180 <= xmin and xmax <= 180 and -90 <= ymin and ymax <= 90 and extent < 5
+            and extent < size / 20):
+        label = f" {pmap.name!r}" if pmap.name else ""
+        warnings.warn(GeographicWarning(
+            f"PolygonMap{label}: the coordinates (x {xmin:.6g} to {xmax:.6g}, y {ymin:.6g} to "
+            f"{ymax:.6g}) look like longitude and latitude, so lengths and radii will be in "
+            "degrees; project the map to metres first (pyproj, or geopandas' to_crs with the "
+            "local UTM zone)"), stacklevel=3)
 
 
 class PrecisionWarning(UserWarning):
@@ -265,9 +300,22 @@ class PolygonMap:
                 raise InvalidMapError("boundary is empty; give at least 3 (x, y) vertices")
             holes = [np.asarray(r.coords) for r in boundary.interiors]
             boundary = np.asarray(boundary.exterior.coords)
-        if boundary is None or np.size(boundary) == 0:
+        if boundary is None or (isinstance(boundary, Sized) and len(boundary) == 0):
             raise InvalidMapError("boundary is empty; give at least 3 (x, y) vertices")
-        outer = Polygon(_as_ring(boundary, "boundary"))
+        if not isinstance(obstacles, Iterable) or isinstance(obstacles, str | bytes):
+            raise InvalidMapError(
+                f"obstacles must be a list of polygons (rings of (x, y) pairs or shapely "
+                f"Polygons), got {obstacles!r:.60}; pass obstacles=[] for none")
+        ring = _as_ring(boundary, "boundary")
+        xy_min, xy_max = ring.min(axis=0), ring.max(axis=0)
+        with np.errstate(over="ignore"):
+            span = float(np.max(xy_max - xy_min))
+        if not math.isfinite(span):
+            raise InvalidMapError(
+                f"the boundary spans from {tuple(xy_min.tolist())} to "
+                f"{tuple(xy_max.tolist())}, beyond the range of floats; scale the map "
+                "(metres or kilometres, say) and subtract an origin near it")
+        outer = Polygon(ring)
         if validate:
             _check_valid(outer, "boundary")
         parts: list[Polygon] = []
@@ -464,6 +512,12 @@ class PolygonMap:
         InvalidOptionError
             For another ``role``.
 
+        Warns
+        -----
+        GeographicWarning
+            When the coordinates look like longitude and latitude (GeoJSON's own frame, RFC
+            7946): lengths and radii would be in degrees.
+
         Examples
         --------
         >>> gj = {"type": "Polygon", "coordinates": [[[0, 0], [4, 0], [4, 4], [0, 4]],
@@ -472,9 +526,10 @@ class PolygonMap:
         1.0
         """
         m = read_geojson(source, name=name, role=role)
-        if m.free is not None:
-            return cls.from_free_space(m.free, name=m.name)
-        return cls(m.boundary, m.obstacles, name=m.name)
+        pmap = (cls.from_free_space(m.free, name=m.name) if m.free is not None
+                else cls(m.boundary, m.obstacles, name=m.name))
+        _warn_if_geographic(pmap)
+        return pmap
 
     @classmethod
     def from_wkt(cls, source: str | Path, *, name: str = "") -> PolygonMap:
@@ -715,6 +770,14 @@ class PolygonMap:
         # The common case, a free point, costs one prepared-geometry test.
         if shapely.intersects_xy(self._free, p[0], p[1]):
             return p
+        source = getattr(self, "_inflated_from", None)
+        if source is not None and source[0].contains(p)[0]:
+            world, radius = source
+            gap, what = world.clearance_at(p)
+            raise InvalidQueryError(
+                f"{role} ({float(p[0])!r}, {float(p[1])!r}) is {gap:.3g} from {what}, closer "
+                f"than robot_radius {radius:g}; pick a point at least {radius:g} from every "
+                "obstacle and the boundary")
         where = self.describe_point(p)
         if where != "in free space":
             raise InvalidQueryError(
@@ -722,6 +785,28 @@ class PolygonMap:
                 "pick a point in free space"
             )
         return p
+
+    def clearance_at(self, point: Any) -> tuple[float, str]:
+        """The distance from a point to the nearest obstacle or the boundary, and which
+        it is (``"obstacle 3"``, ``"the boundary"``).
+
+        Examples
+        --------
+        >>> pmap = PolygonMap([(0, 0), (10, 0), (10, 10), (0, 10)], [[(4, 4), (6, 4), (6, 6)]])
+        >>> pmap.clearance_at((5, 2))
+        (2.0, 'the boundary')
+        >>> pmap.clearance_at((5, 3.5))
+        (0.5, 'obstacle 0')
+        """
+        p = _points(point, "point")[0]
+        pt = shapely.Point(p)
+        best = (float(self._boundary.exterior.distance(pt)), "the boundary")
+        if self._obstacles:
+            gaps = shapely.distance(np.array(self._obstacles, dtype=object), pt)
+            k = int(np.argmin(gaps))
+            if gaps[k] < best[0]:
+                best = (float(gaps[k]), f"obstacle {k}")
+        return best
 
     def inflate(self, radius: float) -> PolygonMap:
         """The configuration space of a disk robot of the given radius.
@@ -767,7 +852,11 @@ class PolygonMap:
                 f"radius {radius:g} leaves no free space in map {self.name or '(unnamed)'}; "
                 "use a smaller robot radius"
             )
-        return PolygonMap.from_free_space(free, name=self.name)
+        out = PolygonMap.from_free_space(free, name=self.name)
+        # Kept so that a query point in the margin is told how close it is, not that it lies
+        # in an obstacle it is outside of.
+        object.__setattr__(out, "_inflated_from", (self, float(radius)))
+        return out
 
 
 def _ring_arrays(free: MultiPolygon) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

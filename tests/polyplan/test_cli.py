@@ -267,9 +267,30 @@ def _bad_inputs(tmp_path, map_file, world):
     (tmp_path / "features.geojson").write_text('{"type": "FeatureCollection", "features": [1]}')
     (tmp_path / "point.wkt").write_text("POINT (1 1)")
     (tmp_path / "map.txt").write_text("POLYGON ((0 0, 1 0, 1 1, 0 0))")
+    (tmp_path / "typo.geojson").write_text(json.dumps(
+        {"type": "Polygn", "coordinates": [[[0, 0], [4, 0], [4, 4], [0, 0]]]}))
+    (tmp_path / "deep.geojson").write_text("[" * 100_000 + "]" * 100_000)
+    (tmp_path / "huge.geojson").write_text(json.dumps({"type": "Polygon", "coordinates": [[
+        [-1e308, -1e308], [1e308, -1e308], [1e308, 1e308], [-1e308, 1e308]]]}))
+    grid = gridbridge.OccupancyGrid(np.zeros((4, 6), bool))
+    gridbridge.write_image(grid, tmp_path / "grid.png")
+    gridbridge.write_movingai(grid, tmp_path / "grid.map")
+    (tmp_path / "grid.scen").write_text("version 1\n0\tgrid.map\t6\t4\t0\t0\t5\t3\t5.8\n")
     m = str(map_file)
     ok = ["--start", "1,1", "--goal", "99,99"]
+    scen = ["--scen", str(tmp_path / "grid.scen")]
     return {
+        "misspelt geojson type": ["plan", str(tmp_path / "typo.geojson"), *ok],
+        "deeply nested json": ["plan", str(tmp_path / "deep.geojson"), *ok],
+        "coordinates near 1e308": ["plan", str(tmp_path / "huge.geojson"), *ok],
+        "nan point": ["plan", m, "--start", "nan,1", "--goal", "99,99"],
+        "image without resolution": ["plan", str(tmp_path / "grid.png"), "--start", "0.5,0.5",
+                                     "--goal", "5.5,3.5"],
+        "grid planner without resolution": ["plan", m, *ok, "--planner", "astar"],
+        "zero resolution": ["plan", m, *ok, "--planner", "astar", "--resolution", "0"],
+        "scenario index out of range": ["plan", str(tmp_path / "grid.map"), *scen,
+                                        "--index", "1"],
+        "scenario and points": ["plan", str(tmp_path / "grid.map"), *scen, *ok],
         "no command": [],
         "unknown command": ["fly"],
         "unknown map": ["plan", "no_such_map", *ok],
@@ -304,6 +325,9 @@ def _bad_inputs(tmp_path, map_file, world):
 
 
 BAD_CASES = [
+    "misspelt geojson type", "deeply nested json", "coordinates near 1e308", "nan point",
+    "image without resolution", "grid planner without resolution", "zero resolution",
+    "scenario index out of range", "scenario and points",
     "no command", "unknown command", "unknown map", "unknown planner", "semicolon point",
     "three coordinates", "words as point", "infinite point", "missing goal",
     "start in obstacle", "goal outside", "negative radius", "huge radius",
@@ -323,7 +347,7 @@ def test_bad_input_exits_2_with_one_line(case, capsys, tmp_path, map_file, world
     assert out == ""
     assert err.endswith("\n") and err.count("\n") == 1, err
     assert err.startswith("polyplan: error: ")
-    assert "Traceback" not in err
+    assert "Traceback" not in err and "Warning" not in err
 
 
 def test_bad_input_cases_are_all_listed(tmp_path, map_file, world):
@@ -370,3 +394,94 @@ def test_python_m_polyplan_bad_input(tmp_path):
     assert proc.stdout == ""
     assert proc.stderr.startswith("polyplan: error: cannot read GeoJSON map file")
     assert proc.stderr.count("\n") == 1
+
+
+# -- every format the API reads, and planners of both registries ---------------------------
+
+
+@pytest.fixture
+def grid_files(tmp_path):
+    """A 12 x 20 grid with a wall, as Moving AI map + scenario, ROS map.yaml (negative
+    origin) and PNG, and the grid itself."""
+    blocked = np.zeros((12, 20), bool)
+    blocked[2:10, 9] = True
+    grid = gridbridge.OccupancyGrid(blocked)
+    gridbridge.write_movingai(grid, tmp_path / "wall.map")
+    (tmp_path / "wall.scen").write_text(
+        "version 1\n0\twall.map\t20\t12\t1\t5\t18\t6\t17.0\n")
+    ros = gridbridge.OccupancyGrid(blocked, resolution=0.5, origin=(-5.0, -3.0))
+    gridbridge.write_ros(ros, tmp_path / "wall.yaml")
+    gridbridge.write_image(grid, tmp_path / "wall.png")
+    return tmp_path, grid, ros
+
+
+def _json_plan(capsys, argv):
+    rc = main(["plan", *argv, "--json"])
+    out, err = capsys.readouterr()
+    assert rc == 0 and err == "", err
+    return json.loads(out)
+
+
+def test_plan_on_a_moving_ai_scenario_with_grid_and_polygon_planners(capsys, grid_files):
+    folder, grid, _ = grid_files
+    scen = gridbridge.read_scenarios(folder / "wall.scen")[0]
+    args = [str(folder / "wall.map"), "--scen", str(folder / "wall.scen"), "--index", "0"]
+    data = _json_plan(capsys, [*args, "--planner", "astar"])
+    want = gridbridge.AStar(grid).query(scen.start_point, scen.goal_point)
+    assert data["path"][0] == list(scen.start_point) and data["path"][-1] == list(
+        scen.goal_point)
+    assert data["length"] == pytest.approx(want.length, rel=1e-12)
+    # A polygon planner plans on the grid's vectorisation: the exact any-angle optimum.
+    data = _json_plan(capsys, [*args, "--planner", "visibility_graph"])
+    exact = polyplan.VisibilityGraph(gridbridge.vectorize(grid)).query(scen.start_point,
+                                                                       scen.goal_point)
+    assert data["length"] == pytest.approx(exact.length, rel=1e-12)
+    assert exact.length < want.length
+
+
+def test_plan_on_a_ros_map_with_a_negative_origin(capsys, grid_files):
+    folder, _, ros = grid_files
+    ends = ["--start", "-4.75,-0.25", "--goal", "4.75,0.25"]
+    data = _json_plan(capsys, [str(folder / "wall.yaml"), *ends, "--planner", "theta_star"])
+    want = gridbridge.ThetaStar(ros).query((-4.75, -0.25), (4.75, 0.25))
+    assert data["length"] == pytest.approx(want.length, rel=1e-12)
+    data = _json_plan(capsys, [str(folder / "wall.yaml"), *ends, "--planner", "polyanya"])
+    exact = polyplan.VisibilityGraph(gridbridge.vectorize(ros)).query((-4.75, -0.25),
+                                                                      (4.75, 0.25))
+    assert data["length"] == pytest.approx(exact.length, rel=1e-9)
+
+
+def test_plan_on_an_image_needs_and_uses_the_resolution(capsys, grid_files):
+    folder, grid, _ = grid_files
+    data = _json_plan(capsys, [str(folder / "wall.png"), "--resolution", "0.25", "--start",
+                               "0.125,1.375", "--goal", "4.625,1.625", "--planner", "jps"])
+    scaled = gridbridge.OccupancyGrid(grid.blocked, resolution=0.25)
+    want = gridbridge.JPS(scaled).query((0.125, 1.375), (4.625, 1.625))
+    assert data["length"] == pytest.approx(want.length, rel=1e-12)
+
+
+def test_plan_on_a_polyanya_mesh_uses_the_mesh(capsys, tmp_path, world):
+    mesh = polyplan.NavMesh.triangulated(world)
+    mesh.to_polyanya(tmp_path / "world.mesh")
+    data = _json_plan(capsys, [str(tmp_path / "world.mesh"), "--start", "1,1", "--goal",
+                               "99,99", "--planner", "polyanya"])
+    want = polyplan.VisibilityGraph(world).query(START, GOAL)
+    assert data["length"] == pytest.approx(want.length, rel=1e-9)
+
+
+def test_grid_planner_on_a_polygon_map_rasterises_it(capsys, map_file, world):
+    data = _json_plan(capsys, [str(map_file), "--start", "1,1", "--goal", "99,99",
+                               "--planner", "astar", "--resolution", "0.5", "--radius", "0.3"])
+    grid = gridbridge.rasterize(world, 0.5, robot_radius=0.3)
+    want = gridbridge.AStar(grid).query(START, GOAL)
+    assert data["status"] == str(want.status)
+    assert data["length"] == pytest.approx(want.length, rel=1e-12)
+
+
+def test_demo_on_a_grid_map_file(capsys, tmp_path, grid_files):
+    folder, _, _ = grid_files
+    rc = main(["demo", "--map", str(folder / "wall.map"), "--out", str(tmp_path / "out")])
+    out, err = capsys.readouterr()
+    assert rc == 0, err
+    assert (tmp_path / "out" / "demo_wall.png").is_file()
+    assert "astar" in out and "visibility_graph" in out

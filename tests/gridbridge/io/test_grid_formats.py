@@ -328,6 +328,26 @@ def test_image_colour_and_16_bit(tmp_path):
         [True, True, False, False]]
 
 
+def test_broken_png_chunks_are_map_errors(tmp_path):
+    # Pillow reports a broken chunk header as a SyntaxError; every mutation of the bytes
+    # after the signature is a readable image or an InvalidMapError naming the file.
+    path = tmp_path / "noise.png"
+    Image.fromarray(np.random.default_rng(0).integers(0, 256, (32, 32), np.uint8)).save(path)
+    good = path.read_bytes()
+    broken = 0
+    for pos in range(8, 60):
+        for value in (0, 0x41, 0xFF):
+            data = bytearray(good)
+            data[pos] = value
+            path.write_bytes(bytes(data))
+            try:
+                read_image(path, resolution=1.0)
+            except InvalidMapError as exc:
+                assert str(path) in str(exc)
+                broken += 1
+    assert broken > 0
+
+
 @pytest.mark.parametrize("kw, match", [
     ({"resolution": 0}, "resolution"), ({"resolution": math.nan}, "resolution"),
     ({"resolution": 1, "occupied_thresh": 1.5}, "occupied_thresh"),

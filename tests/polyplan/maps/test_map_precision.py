@@ -256,3 +256,22 @@ def test_precision_warning_names_the_map():
     o = 1e12
     with pytest.warns(PrecisionWarning, match="PolygonMap 'far away': coordinates reach 1e\\+12"):
         PolygonMap(_moved_square(o, 1.0), name="far away")
+
+
+def _square_geojson(x0, y0, side):
+    ring = [[x0, y0], [x0 + side, y0], [x0 + side, y0 + side], [x0, y0 + side], [x0, y0]]
+    return {"type": "Polygon", "coordinates": [ring]}
+
+
+def test_lon_lat_geojson_warns_that_lengths_are_degrees():
+    floor = _square_geojson(-122.4194, 37.7749, 0.0004)  # a 35 m floor plan in San Francisco
+    with pytest.warns(polyplan.GeographicWarning, match="longitude and latitude.*project"):
+        polyplan.PolygonMap.from_geojson(floor)
+
+
+@pytest.mark.parametrize(("x0", "y0", "side"), [(0, 0, 4), (-2, -2, 4), (0, 0, 30),
+                                                (500_000, 4_000_000, 30), (150, 80, 20)])
+def test_metric_geojson_does_not_warn(x0, y0, side):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", polyplan.GeographicWarning)
+        polyplan.PolygonMap.from_geojson(_square_geojson(x0, y0, side))

@@ -232,6 +232,11 @@ def test_too_few_distinct_vertices_message_counts_distinct_vertices():
         pytest.param(MultiPolygon([box(0, 0, 1, 1), box(2, 2, 3, 3)]), (), "boundary",
                      id="multipolygon-boundary"),
         pytest.param(SQUARE, [[(1, 1), (2, 2)]], "obstacle 0", id="obstacle-two-points"),
+        pytest.param(SQUARE, 5, "obstacles must be a list", id="obstacles-a-number"),
+        pytest.param([(0, 0), (1, 0, 3), (1, 1)], (), "boundary must be a sequence of",
+                     id="ragged-boundary"),
+        pytest.param([(-1e308, -1e308), (1e308, -1e308), (1e308, 1e308), (-1e308, 1e308)], (),
+                     "beyond the range of floats", id="overflowing-extent"),
     ],
 )
 def test_wrong_argument_types_raise_invalid_map_error(boundary, obstacles, word):
@@ -293,9 +298,12 @@ SMALL = [[1, 1], [2, 1], [2, 2], [1, 2], [1, 1]]
         (_fc({"type": "Feature", "properties": {"role": "boundary"},
               "geometry": {"type": "MultiPolygon", "coordinates": [[OUTER]]}}),
          ["boundary must be a Polygon"]),
+        ({"type": "Polygn", "coordinates": [OUTER]}, ["not a GeoJSON geometry", "polygn"]),
+        ("[" * 100_000 + "]" * 100_000, ["nested too deeply"]),
     ],
     ids=["bad-role", "no-boundary", "two-boundaries", "no-properties", "bad-obstacle",
-         "point", "no-coordinates", "bad-json", "missing-file", "multipolygon-boundary"],
+         "point", "no-coordinates", "bad-json", "missing-file", "multipolygon-boundary",
+         "misspelt-type", "deep-nesting"],
 )
 def test_bad_geojson_raises_invalid_map_error(source, words):
     with pytest.raises(InvalidMapError) as info:
@@ -700,3 +708,17 @@ def test_path_objects_are_accepted(tmp_path):
     path = Path(tmp_path) / "p.geojson"
     path.write_text(json.dumps(GEOJSON_POLYGON))
     assert PolygonMap.from_geojson(path).obstacles[0].area == pytest.approx(4.0)
+
+
+def test_a_point_in_the_margin_of_an_inflated_map_is_told_its_clearance():
+    pmap = PolygonMap(SQUARE, [_box(4, 4, 6, 6)])
+    robot = pmap.inflate(0.5)
+    with pytest.raises(InvalidQueryError, match=r"start \(5\.0, 3\.7\) is 0\.3 from obstacle 0, "
+                                                r"closer than robot_radius 0\.5"):
+        robot.check_point((5.0, 3.7), "start")
+    with pytest.raises(InvalidQueryError, match=r"goal \(9\.8, 5\.0\) is 0\.2 from the boundary"):
+        polyplan.shortest_path(pmap, (1, 1), (9.8, 5.0), robot_radius=0.5)
+    # Inside the obstacle itself the old message stands.
+    with pytest.raises(InvalidQueryError, match="lies inside obstacle 0"):
+        robot.check_point((5.0, 5.0), "start")
+    assert pmap.clearance_at((5.0, 3.0)) == (1.0, "obstacle 0")
