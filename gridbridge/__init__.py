@@ -53,6 +53,7 @@ from gridbridge.planners import (
     Wavefront,
     register,
 )
+from gridbridge.plotting import grid_png, plot
 from gridbridge.replanning import (
     DStarLite,
     LPAStar,
@@ -63,6 +64,10 @@ from gridbridge.replanning import (
     RTAAStar,
     navigate,
 )
+
+# A notebook draws a grid that is the last expression of a cell; the drawing sits above the
+# grid layer, so it is attached here.
+OccupancyGrid._repr_png_ = grid_png
 
 __all__ = [
     "JPS",
@@ -91,6 +96,7 @@ __all__ = [
     "ThetaStar",
     "Wavefront",
     "animate",
+    "plot",
     "bresenham",
     "compare",
     "comparison_table",

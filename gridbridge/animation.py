@@ -29,13 +29,15 @@ import numpy as np
 
 from gridbridge.grid import OccupancyGrid
 from gridbridge.replanning.navigate import Navigation
-from polyplan.core import check_int, option_error
+from polyplan.core import check_int, check_number, check_pair, option_error
 
 __all__ = ["animate"]
 
 
 def animate(nav: Navigation, *, true_grid: OccupancyGrid | None = None, path: Any = None,
-            fps: int = 8, every: int = 1, max_strip: int = 8) -> tuple[Any, Path | None]:
+            fps: int = 8, every: int = 1, max_strip: int = 8,
+            figsize: tuple[float, float] | None = None,
+            dpi: float = 100.0) -> tuple[Any, Path | None]:
     """Animate a recorded navigation (``navigate(..., record=True)``).
 
     Each frame shows the robot's known map (blocked cells black; with ``true_grid`` the
@@ -58,6 +60,11 @@ def animate(nav: Navigation, *, true_grid: OccupancyGrid | None = None, path: An
         Use every ``every``-th frame.
     max_strip : int, default 8
         Frames in a strip.
+    figsize : (width, height), optional
+        Inches of the animation's figure (of each panel of a strip); by default 5 wide and
+        as high as the grid's aspect asks.
+    dpi : float, default 100
+        Dots per inch of the saved animation or strip.
 
     Returns
     -------
@@ -80,10 +87,15 @@ def animate(nav: Navigation, *, true_grid: OccupancyGrid | None = None, path: An
     fps = check_int("fps", fps, minimum=1)
     every = check_int("every", every, minimum=1)
     max_strip = check_int("max_strip", max_strip, minimum=1)
+    dpi = check_number("dpi", dpi, above=0)
     frames = nav.frames[::every]
     grid = nav.known
     x0, y0, x1, y1 = grid.bounds
     extent = (x0, x1, y0, y1)
+    if figsize is None:
+        figsize = (5.0, 5.0 * (y1 - y0) / max(x1 - x0, 1e-9) + 0.4)
+    else:
+        figsize = check_pair("figsize", figsize)
 
     def draw(ax, i):
         fr = frames[i]
@@ -121,17 +133,18 @@ def animate(nav: Navigation, *, true_grid: OccupancyGrid | None = None, path: An
             saved = path.with_suffix(".png")
             pick = np.unique(np.linspace(0, len(frames) - 1, min(max_strip, len(frames)))
                              .round().astype(int))
-            fig, axes = plt.subplots(1, len(pick), figsize=(3 * len(pick), 3), squeeze=False)
+            fig, axes = plt.subplots(1, len(pick), squeeze=False,
+                                     figsize=(figsize[0] * len(pick), figsize[1]))
             for ax, i in zip(axes[0], pick):
                 draw(ax, i)
             fig.tight_layout()
-            fig.savefig(saved, dpi=80)
+            fig.savefig(saved, dpi=dpi)
             plt.close(fig)
             return None, saved
-    fig, ax = plt.subplots(figsize=(5, 5 * (y1 - y0) / max(x1 - x0, 1e-9) + 0.4))
+    fig, ax = plt.subplots(figsize=figsize, dpi=dpi)
     anim = animation.FuncAnimation(fig, lambda i: draw(ax, i), frames=len(frames),
                                    interval=1000 / fps)
     if writer is None:
         return anim, None
-    anim.save(path, writer=writer)
+    anim.save(path, writer=writer, dpi=dpi)
     return anim, path

@@ -32,7 +32,7 @@ from polyplan.maps import (
     random_world,
 )
 from polyplan.planning import PLANNERS, PolygonPlanner, register, roadmap, shortest_path
-from polyplan.plotting import plot
+from polyplan.plotting import map_png, mesh_png, plot
 
 # isort: off
 # Registration order is the order of PLANNERS (and of the demo's table): the roadmap
@@ -48,6 +48,11 @@ from polyplan.roadmaps import (
 )
 from polyplan.meshes import CellDecomposition, Funnel, NavMesh, Polyanya
 # isort: on
+
+# A notebook draws a map that is the last expression of a cell. The drawing lives above the
+# maps and meshes (they must not import matplotlib code), so it is attached here.
+PolygonMap._repr_png_ = map_png
+NavMesh._repr_png_ = mesh_png
 
 __version__ = "0.1.0"
 

@@ -246,31 +246,41 @@ def _setting(cls: type, world: Any, radius: float, resolution: float | None) -> 
     return pmap, cls
 
 
-def _demo_query(pmap: PolygonMap, shipped: str | None) -> tuple[np.ndarray, np.ndarray]:
+def _demo_query(pmap: PolygonMap, shipped: str | None,
+                free_in: Any = None) -> tuple[np.ndarray, np.ndarray]:
     """The hand-picked query of a shipped map, or else two free points near opposite corners
     of the largest free component.
 
     Corners give a path across the whole map; one component guarantees that it exists.
+    ``free_in(points)``, when given, says which points are also free in the rasters the demo
+    plans on: both ends must be, or the grid rows could not run.
     """
+    def usable(pts: np.ndarray) -> np.ndarray:
+        ok = pmap.contains(pts)
+        return ok & free_in(pts) if free_in is not None else ok
+
     if shipped in DEMO_QUERIES:
         ends = np.asarray(DEMO_QUERIES[shipped], dtype=float)
         # Should a map be redrawn under its points, a chosen query beats an error.
-        if pmap.contains(ends).all():
+        if usable(ends).all():
             return ends[0], ends[1]
     comp = max(pmap.components, key=lambda c: c.area)
     pts = pmap.sample_free(4000, seed=0)
     pts = pts[shapely.contains_xy(comp, pts[:, 0], pts[:, 1])]
+    if free_in is not None and free_in(pts).any():
+        pts = pts[free_in(pts)]
     xmin, ymin, xmax, ymax = pmap.bounds
     inset = 0.05 * np.array([xmax - xmin, ymax - ymin])
     low = np.array([xmin, ymin]) + inset
     high = np.array([xmax, ymax]) - inset
-    # Round numbers read better in the table; they are kept only if they stay in the component.
+    # Round numbers read better in the table; they are kept only if they stay usable.
     step = 10.0 ** math.floor(math.log10(max(inset.max(), 1e-300)) - 1)
     ends = []
     for corner in (low, high):
         p = pts[np.argmin(np.hypot(*(pts - corner).T))]
         q = np.round(p / step) * step
-        ends.append(q if shapely.intersects_xy(comp, q[0], q[1]) else p)
+        keep = shapely.intersects_xy(comp, q[0], q[1]) and usable(q[None])[0]
+        ends.append(q if keep else p)
     return ends[0], ends[1]
 
 
@@ -334,6 +344,36 @@ def _save_figure(pmap: PolygonMap, results: Sequence[PlanResult], roadmap: Any,
         raise UsageError(f"cannot write plot {str(path)!r}: {exc.strerror or exc}") from None
 
 
+def _save_panels(pmap: PolygonMap, panels: dict[str, tuple[list[PlanResult], list[str]]],
+                 roadmap: Any, path: Path, title: str) -> None:
+    """The demo's figure: small multiples, one panel per planner family (a dozen paths on
+    one map hide each other, and a depth-first zig-zag looks like an obstacle)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from polyplan.plotting import _default_figsize, plot
+
+    n = max(len(panels), 1)
+    cols = min(3, n)
+    rows = math.ceil(n / cols)
+    w, h = _default_figsize(pmap, 0)
+    scale = 4.5 / max(w, 1e-9)
+    fig = Figure(figsize=(cols * 4.5, rows * (h * scale + 1.2)), layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(rows, cols, squeeze=False).ravel()
+    for ax, (family, (results, labels)) in zip(axes, panels.items()):
+        # The visibility graph's roadmap belongs with the exact planners that share it.
+        plot(pmap, *results, roadmap=roadmap if family == "exact" else None, ax=ax,
+             labels=labels, title=family, legend="below")
+    for ax in axes[len(panels):]:
+        ax.set_axis_off()
+    fig.suptitle(title)
+    try:
+        fig.savefig(path, dpi=110)
+    except OSError as exc:
+        raise UsageError(f"cannot write plot {str(path)!r}: {exc.strerror or exc}") from None
+
+
 # -- commands ---------------------------------------------------------------------------
 
 
@@ -382,7 +422,14 @@ def _scenario_ends(path: Path, index: int) -> tuple[tuple[float, float], tuple[f
 
 def _cmd_demo(args: argparse.Namespace) -> int:
     pmap, _ = _as_polygon_map(_load_map(args.map_name, args.resolution))
-    start, goal = _demo_query(pmap, None if _looks_like_file(args.map_name) else args.map_name)
+    # The CLI is the one module that joins the two packages: the rest of polyplan never
+    # imports gridbridge (an import-linter contract).
+    import gridbridge
+    from gridbridge.bridge.compare import demo_grid, demo_rows
+
+    raster = demo_grid(pmap)
+    start, goal = _demo_query(pmap, None if _looks_like_file(args.map_name) else args.map_name,
+                              raster.is_free_point)
     start = pmap.check_point(start, "start")
     goal = pmap.check_point(goal, "goal")
     # The file name follows the argument, so a script knows where the figure lands.
@@ -396,7 +443,14 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     print(f"map {pmap.name or label}: {len(pmap.obstacles)} obstacles, "
           f"{len(pmap.vertices)} vertices; start {_fmt_point(start)} -> goal {_fmt_point(goal)}")
     _warm_up(PLANNERS.values())
-    rows, results, labels, roadmap, failed = [], [], [], None, False
+    rows, roadmap, failed = [], None, False
+    panels: dict[str, tuple[list[PlanResult], list[str]]] = {}
+
+    def drawn(family: str, res: PlanResult, name: str) -> None:
+        results, labels = panels.setdefault(family, ([], []))
+        results.append(res)
+        labels.append(name)
+
     for name, cls in PLANNERS.items():
         try:
             planner, res, build_ms, query_ms = _run(cls, pmap, start, goal)
@@ -406,29 +460,32 @@ def _cmd_demo(args: argparse.Namespace) -> int:
             rows.append([name, "error", "-", "-", "-", "-"])
             failed = True
             continue
-        results.append(res)
-        labels.append(name)
+        drawn("exact" if cls.optimal else "approximate", res, name)
         failed |= not res.ok
         if name == "visibility_graph":
             roadmap = getattr(planner, "graph", None)
         rows.append([name, str(res.status), _fmt_length(res), str(res.stats.expansions),
                      f"{query_ms:.2f}", f"{build_ms:.2f}"])
-    # The CLI is the one module that joins the two packages: the rest of polyplan never
-    # imports gridbridge (an import-linter contract).
-    from gridbridge.bridge.compare import demo_rows
-
-    for name, res, build_ms, query_ms in demo_rows(pmap, start, goal):
-        results.append(res)
-        labels.append(name)
+    for row in demo_rows(pmap, start, goal):
+        name = f"{row.planner}@{row.resolution:g}"
+        res = row.result
+        if res is None:
+            print(f"{PROG}: warning: planner {name}: {row.note}", file=sys.stderr)
+            rows.append([name, row.status, "-", "-", "-", f"{1e3 * row.build_s:.2f}"])
+            failed = True
+            continue
+        cls = gridbridge.PLANNERS[row.planner]
+        family = ("grid, optimal" if cls.optimal else "grid, any-angle" if cls.any_angle
+                  else "grid, uninformed")
+        drawn(f"{family} @ {row.resolution:g}", res, row.planner)
         failed |= not res.ok
         rows.append([name, str(res.status), _fmt_length(res), str(res.stats.expansions),
-                     f"{query_ms:.2f}", f"{build_ms:.2f}"])
+                     f"{1e3 * row.query_s:.2f}", f"{1e3 * row.build_s:.2f}"])
     print(_table(["planner", "status", "length", "expansions", "query ms", "build ms"], rows))
 
     figure = out_dir / f"demo_{label}.png"
-    n = len(results)
-    _save_figure(pmap, results, roadmap, figure,
-                 f"{pmap.name or label}: {n} planner{'' if n == 1 else 's'}", labels)
+    _save_panels(pmap, panels, roadmap, figure, f"{pmap.name or label}: start "
+                 f"{_fmt_point(start)}, goal {_fmt_point(goal)}")
     print(f"figure: {figure}")
     return 1 if failed else 0
 

@@ -14,8 +14,9 @@ import shapely
 from shapely.geometry import Polygon
 from shapely.geometry.polygon import orient
 
+from polyplan.core.drawing import BLOCKED, EDGE, END_MARKERS, FREE, ROADMAP, colours, png_bytes
 from polyplan.core.result import PlanResult, Status
-from polyplan.core.validation import check_type
+from polyplan.core.validation import check_choice, check_type
 from polyplan.errors import InvalidOptionError
 from polyplan.maps.polygon_map import PolygonMap
 
@@ -23,12 +24,8 @@ if TYPE_CHECKING:
     import networkx as nx
     from matplotlib.axes import Axes
 
-__all__ = ["plot"]
+__all__ = ["plot", "map_png", "mesh_png"]
 
-_FREE = "white"
-_BLOCKED = "#b4b4b4"
-_EDGE = "#5a5a5a"
-_ROADMAP = "#8fb0d3"
 
 # Optimal planners return the same path, so equal paths would hide each other: earlier
 # results are drawn wider and underneath, later ones narrower on top.
@@ -103,9 +100,20 @@ def _legend_label(res: PlanResult, label: str) -> str:
     return f"{label}: no path ({res.status.value.replace('_', ' ')})"
 
 
+def _view(pmap: PolygonMap, results: Sequence[PlanResult] = ()) -> tuple[float, ...]:
+    """The drawn window: the bounds of the free space and of the paths, padded by 3 %."""
+    parts = [pmap.free_space] + [shapely.MultiPoint(r.path) for r in results
+                                 if r.status is Status.SOLVED and len(r.path)]
+    xmin, ymin, xmax, ymax = shapely.total_bounds(parts)
+    if not np.isfinite([xmin, ymin, xmax, ymax]).all():
+        xmin, ymin, xmax, ymax = pmap.bounds
+    pad = 0.03 * max(xmax - xmin, ymax - ymin, 1e-12)
+    return (xmin - pad, ymin - pad, xmax + pad, ymax + pad)
+
+
 def _default_figsize(pmap: PolygonMap, legend_chars: int = 30) -> tuple[float, float]:
     """Figure size in inches for a map with a legend of this many characters to its right."""
-    xmin, ymin, xmax, ymax = pmap.bounds
+    xmin, ymin, xmax, ymax = _view(pmap)
     aspect = (ymax - ymin) / max(xmax - xmin, 1e-300)
     # Very tall or flat maps are clamped to a sane shape; the legend's width is estimated
     # from its longest label (layout engines do not make room for a legend outside the axes
@@ -124,6 +132,7 @@ def plot(
     show_vertices: bool = False,
     labels: Sequence[str] | None = None,
     title: str | None = None,
+    legend: str = "right",
 ) -> Axes:
     """Draw a polygon map, optionally a roadmap, and the paths of planner results.
 
@@ -152,6 +161,11 @@ def plot(
         one planner is run with different options).
     title : str, optional
         Axes title; defaults to ``pmap.name``. Pass ``""`` for none.
+    legend : {"right", "below", "inside", "none"}, default "right"
+        Where the legend goes: outside the map to its right, under it in columns (for
+        panels side by side, where a legend on the right would cover the next panel), in
+        the map's emptiest corner, or nowhere. Outside legends are part of the axes' layout
+        box, so ``layout="constrained"`` or ``bbox_inches="tight"`` keep them in the figure.
 
     Returns
     -------
@@ -179,6 +193,7 @@ def plot(
     from matplotlib.lines import Line2D
 
     check_type("pmap", pmap, PolygonMap, "a polyplan.PolygonMap")
+    check_choice("legend", legend, ("right", "below", "inside", "none"))
     for i, res in enumerate(results):
         if not isinstance(res, PlanResult):
             raise InvalidOptionError(
@@ -205,12 +220,15 @@ def plot(
     xmin, ymin, xmax, ymax = pmap.bounds
     pad = 0.03 * max(xmax - xmin, ymax - ymin)
     frame = shapely.box(xmin - pad, ymin - pad, xmax + pad, ymax + pad)
-    _add_geometry(ax, frame.difference(pmap.boundary), facecolor=_BLOCKED, edgecolor="none",
+    # The view is the free space (and the paths), not the boundary: a vectorised robot map
+    # is a small free patch in a wide blocked square.
+    view = _view(pmap, results)
+    _add_geometry(ax, frame.difference(pmap.boundary), facecolor=BLOCKED, edgecolor="none",
                   zorder=0)
-    _add_geometry(ax, pmap.free_space, facecolor=_FREE, edgecolor="none", zorder=0)
-    _add_geometry(ax, shapely.MultiPolygon(list(pmap.obstacles)), facecolor=_BLOCKED,
-                  edgecolor=_EDGE, linewidth=0.8, zorder=1)
-    _add_geometry(ax, pmap.boundary, facecolor="none", edgecolor=_EDGE, linewidth=1.0,
+    _add_geometry(ax, pmap.free_space, facecolor=FREE, edgecolor="none", zorder=0)
+    _add_geometry(ax, shapely.MultiPolygon(list(pmap.obstacles)), facecolor=BLOCKED,
+                  edgecolor=EDGE, linewidth=0.8, zorder=1)
+    _add_geometry(ax, pmap.boundary, facecolor="none", edgecolor=EDGE, linewidth=1.0,
                   zorder=1)
 
     if roadmap is not None:
@@ -218,13 +236,13 @@ def plot(
         if len(segs):
             # A dense roadmap drawn opaque hides the map under it; fade it with its size.
             alpha = float(np.clip(0.7 * np.sqrt(600 / len(segs)), 0.08, 0.7))
-            ax.add_collection(LineCollection(segs, colors=_ROADMAP, linewidths=0.5,
+            ax.add_collection(LineCollection(segs, colors=ROADMAP, linewidths=0.5,
                                              alpha=alpha, zorder=2))
     if show_vertices and len(pmap.vertices):
         v = pmap.vertices
-        ax.scatter(v[:, 0], v[:, 1], s=6, color=_EDGE, linewidths=0, zorder=3)
+        ax.scatter(v[:, 0], v[:, 1], s=6, color=EDGE, linewidths=0, zorder=3)
 
-    cmap = _colours(len(results))
+    cmap = colours(len(results))
     handles: list[Any] = []
     texts: list[str] = []
     solved = [res for res in results if res.status is Status.SOLVED]
@@ -249,7 +267,7 @@ def plot(
         ends.setdefault(("start", *res.path[0]), res.path[0])
         ends.setdefault(("goal", *res.path[-1]), res.path[-1])
     marker_z = 5 + len(solved)
-    for role, marker, size, face in (("start", "o", 70, "white"), ("goal", "*", 200, "#ffd21f")):
+    for role, marker, size, face in END_MARKERS:
         pts = np.array([p for key, p in ends.items() if key[0] == role]).reshape(-1, 2)
         if len(pts):
             ax.scatter(pts[:, 0], pts[:, 1], s=size, marker=marker, facecolor=face,
@@ -258,22 +276,57 @@ def plot(
                                   markerfacecolor=face, markeredgecolor="black"))
             texts.append(role)
 
-    ax.set_xlim(xmin - pad, xmax + pad)
-    ax.set_ylim(ymin - pad, ymax + pad)
+    ax.set_xlim(view[0], view[2])
+    ax.set_ylim(view[1], view[3])
     ax.set_aspect("equal")
     if title is None:
         title = pmap.name
     if title:
         ax.set_title(title)
-    if handles:
+    if handles and legend == "right":
         ax.legend(handles, texts, loc="upper left", bbox_to_anchor=(1.02, 1.0),
                   borderaxespad=0.0, frameon=False, fontsize="small")
+    elif handles and legend == "below":
+        ax.legend(handles, texts, loc="upper center", bbox_to_anchor=(0.5, -0.04),
+                  ncols=2, borderaxespad=0.0, frameon=False, fontsize="small")
+    elif handles and legend == "inside":
+        ax.legend(handles, texts, loc="best", framealpha=0.85, fontsize="small")
     return ax
 
 
-def _colours(n: int) -> list[Any]:
-    from matplotlib import colormaps
+def map_png(pmap: PolygonMap) -> bytes:
+    """A PNG of the map (what a notebook shows for a :class:`PolygonMap`:
+    ``PolygonMap._repr_png_``).
 
-    # tab10 is the most distinguishable palette; beyond ten results fall back to tab20.
-    cmap = colormaps["tab10" if n <= 10 else "tab20"]
-    return [cmap(i % cmap.N) for i in range(n)]
+    Examples
+    --------
+    >>> import polyplan
+    >>> polyplan.datasets.load("office")._repr_png_()[1:4] == b"PNG"
+    True
+    """
+    w, h = _default_figsize(pmap, 0)
+    return png_bytes(lambda ax: plot(pmap, ax=ax), (min(w, 6.0), min(h, 6.0)))
+
+
+def mesh_png(mesh: Any) -> bytes:
+    """A PNG of a navigation mesh: its map with every cell outlined (``NavMesh._repr_png_``).
+
+    Examples
+    --------
+    >>> import polyplan
+    >>> mesh = polyplan.NavMesh.triangulated(polyplan.datasets.load("office"))
+    >>> mesh._repr_png_()[1:4] == b"PNG"
+    True
+    """
+    from matplotlib.collections import PolyCollection
+
+    pmap = mesh.to_pmap()
+
+    def draw(ax: Axes) -> None:
+        plot(pmap, ax=ax, title=f"{mesh.name or 'mesh'}: {mesh.n_cells} cells")
+        ax.add_collection(PolyCollection([mesh.vertices[c] for c in mesh.cells],
+                                         facecolors="none", edgecolors=ROADMAP,
+                                         linewidths=0.4, zorder=2))
+
+    w, h = _default_figsize(pmap, 0)
+    return png_bytes(draw, (min(w, 6.0), min(h, 6.0)))

@@ -227,21 +227,31 @@ def _nice_resolution(extent: float) -> float:
     return max(m * power for m in (1.0, 2.0, 5.0) if m * power <= target)
 
 
-def demo_rows(pmap: PolygonMap, start: Any, goal: Any) -> list[tuple[str, PlanResult, float,
-                                                                       float]]:
-    """The grid planners' rows of ``polyplan demo``.
+def demo_grid(pmap: PolygonMap) -> OccupancyGrid:
+    """The grid of ``polyplan demo``: the conservative rasterisation of ``pmap`` at about
+    1/200 of the map's extent (1, 2 or 5 times a power of ten).
 
-    Every registered grid planner runs on the conservative rasterisation of ``pmap`` at a
-    resolution of about 1/200 of the map's extent; rows are ``(label, result, build ms,
-    query ms)`` with labels such as ``"astar@0.1"``. A planner whose start or goal falls in
-    a blocked cell of that grid gives no row.
+    Examples
+    --------
+    >>> import polyplan
+    >>> demo_grid(polyplan.datasets.load("office")).resolution
+    0.1
     """
     xmin, ymin, xmax, ymax = pmap.bounds
-    res = _nice_resolution(max(xmax - xmin, ymax - ymin))
+    return rasterize(pmap, _nice_resolution(max(xmax - xmin, ymax - ymin)))
+
+
+def demo_rows(pmap: PolygonMap, start: Any, goal: Any) -> list[ComparisonRow]:
+    """The grid planners' rows of ``polyplan demo``: every registered grid planner on
+    :func:`demo_grid`, warmed up first (compiled kernels), so no row counts compilation.
+
+    A planner whose start or goal falls in a blocked cell of that grid keeps its row, with
+    ``result`` None and the reason in ``note``.
+    """
+    res = demo_grid(pmap).resolution
     _warm_up()
     rows = compare(pmap, start, goal, resolutions=(res,), planners=tuple(PLANNERS))
-    return [(f"{r.planner}@{res:g}", r.result, 1e3 * r.build_s, 1e3 * r.query_s)
-            for r in rows if r.resolution is not None and r.result is not None]
+    return [r for r in rows if r.resolution is not None]
 
 
 def _warm_up() -> None:

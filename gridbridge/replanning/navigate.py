@@ -38,7 +38,7 @@ from gridbridge.planners.base import check_grid
 from gridbridge.replanning.agents import AGENTS
 from polyplan.core import Status, check_choice, check_flag, check_int, check_number, option_error
 
-__all__ = ["navigate", "Navigation", "MapChange", "Frame", "NAV_PLANNERS"]
+__all__ = ["navigate", "Navigation", "MapChange", "Frame", "FrameLog", "NAV_PLANNERS"]
 
 #: The planners :func:`navigate` accepts.
 NAV_PLANNERS = tuple(AGENTS)
@@ -95,6 +95,93 @@ class Frame:
     moves: int = 0  # moves made before this step
 
 
+def _changed(before: np.ndarray, after: np.ndarray) -> np.ndarray:
+    """Flat indices where two arrays of one shape differ (NaN equals NaN)."""
+    same = before == after
+    if after.dtype.kind == "f":
+        same |= np.isnan(before) & np.isnan(after)
+    return np.flatnonzero(~same)
+
+
+class FrameLog(Sequence):
+    """The frames of a recorded run, stored as changes: a full copy of the robot's map and
+    its planner's values every :attr:`EVERY` frames, and in between only the cells that
+    changed since the frame before. Indexing (or iterating) rebuilds the :class:`Frame`;
+    a slice is a log of the frames it picks.
+
+    Why: a frame's arrays are grid-sized, and copying them at every step costs gigabytes on
+    a large map (554 steps on a 185k-cell map: 2 GB), while a step changes a few cells.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from gridbridge import OccupancyGrid, navigate
+    >>> nav = navigate(OccupancyGrid(np.zeros((3, 6), bool)), (0.5, 0.5), (5.5, 2.5),
+    ...                record=True)
+    >>> len(nav.frames), nav.frames[-1].moves, nav.frames[1:].__class__.__name__
+    (5, 4, 'FrameLog')
+    """
+
+    #: Frames between full copies: rebuilding a frame replays at most this many changes.
+    EVERY = 64
+
+    def __init__(self) -> None:
+        self._full: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray | None]] = {}
+        self._steps: list[tuple[Any, ...]] = []  # per frame: changes and the small fields
+        self._last: tuple[np.ndarray, np.ndarray, np.ndarray | None] | None = None
+        self._pick: range | None = None
+        self._base: FrameLog = self
+        self._every = self.EVERY
+
+    def append(self, cell: tuple[int, int], known: np.ndarray, values: np.ndarray,
+               plan: np.ndarray, rhs: np.ndarray | None, moves: int) -> None:
+        """Record one frame (the arrays are read, not kept)."""
+        i = len(self._steps)
+        if i % self._every == 0 or self._last is None:
+            state = (known.copy(), values.copy(), None if rhs is None else rhs.copy())
+            self._full[i] = state
+            delta = None
+        else:
+            prev = self._last
+            delta = tuple((k, a.ravel()[k]) for a, b in zip((known, values), prev[:2])
+                          for k in [_changed(b, a)])
+            if rhs is not None:
+                k = _changed(prev[2], rhs)
+                delta += ((k, rhs.ravel()[k]),)
+            state = (known.copy(), values.copy(), None if rhs is None else rhs.copy())
+        self._last = state
+        self._steps.append((delta, cell, np.asarray(plan), moves))
+
+    def _frame(self, i: int) -> Frame:
+        start = i - i % self._every
+        known, values, rhs = (None if a is None else a.copy() for a in self._full[start])
+        for j in range(start + 1, i + 1):
+            for target, (k, v) in zip((known, values, rhs), self._steps[j][0]):
+                target.ravel()[k] = v
+        _, cell, plan, moves = self._steps[i]
+        return Frame(cell, known, values, plan, rhs, moves)
+
+    def __len__(self) -> int:
+        return len(self._pick) if self._pick is not None else len(self._steps)
+
+    @property
+    def nbytes(self) -> int:
+        """Bytes of array data the log holds (all of it, for a slice too)."""
+        base = self._base
+        full = sum(a.nbytes for state in base._full.values() for a in state if a is not None)
+        steps = sum(k.nbytes + v.nbytes for delta, *_ in base._steps if delta is not None
+                    for k, v in delta)
+        return full + steps + sum(plan.nbytes for _, _, plan, _ in base._steps)
+
+    def __getitem__(self, index: Any) -> Any:
+        pick = self._pick if self._pick is not None else range(len(self._steps))
+        if isinstance(index, slice):
+            view = FrameLog.__new__(FrameLog)
+            view._base, view._pick = self._base, pick[index]
+            return view
+        return self._base._frame(pick[index])
+
+
 @dataclass(frozen=True)
 class Navigation:
     """The record of one :func:`navigate` run.
@@ -123,8 +210,9 @@ class Navigation:
         Cells of the known map changed by sensing before each planning step.
     known : OccupancyGrid
         The robot's final map.
-    frames : list of Frame
-        Per planning step, when ``record=True`` (else empty).
+    frames : FrameLog
+        Per planning step, when ``record=True`` (else empty): a sequence of
+        :class:`Frame`, stored as the changes between steps.
     """
 
     status: Status
@@ -137,7 +225,7 @@ class Navigation:
     replanned: np.ndarray
     sensed: np.ndarray
     known: OccupancyGrid
-    frames: list[Frame] = field(default_factory=list)
+    frames: FrameLog = field(default_factory=FrameLog)
 
     @property
     def reached(self) -> bool:
@@ -315,7 +403,7 @@ def navigate(true_grid: OccupancyGrid, start: Any, goal: Any, *,
     times: list[float] = []
     replanned: list[bool] = []
     sensed: list[int] = []
-    frames: list[Frame] = []
+    frames = FrameLog()
     status = Status.BUDGET_EXHAUSTED
     pending: tuple[np.ndarray, np.ndarray] | None = None
     for t in range(max_steps + 1):
@@ -347,9 +435,9 @@ def navigate(true_grid: OccupancyGrid, start: Any, goal: Any, *,
         replanned.append(did)
         sensed.append(len(diff))
         if record:
-            frames.append(Frame(pos, kb.copy(), agent.values(),
-                                _NO_CELLS if nxt is None else agent.path(), agent.rhs(),
-                                len(cells) - 1))
+            frames.append(pos, kb, agent.values(),
+                          _NO_CELLS if nxt is None else agent.path(), agent.rhs(),
+                          len(cells) - 1)
         if nxt is None:
             status = Status.NO_PATH
             break

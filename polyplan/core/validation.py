@@ -30,7 +30,7 @@ import numpy as np
 
 from polyplan.errors import InvalidOptionError, InvalidQueryError
 
-__all__ = ["check_flag", "check_choice", "check_int", "check_number", "check_type",
+__all__ = ["check_flag", "check_choice", "check_int", "check_number", "check_pair", "check_type",
            "check_budget", "check_xy", "option_error"]
 
 
@@ -134,3 +134,18 @@ def check_xy(point: Any, role: str = "point") -> np.ndarray:
         raise InvalidQueryError(f"{role} must be a pair of finite numbers (x, y), got "
                                 f"{point!r:.120}")
     return p
+
+
+def check_pair(name: str, value: Any) -> tuple[float, float]:
+    """Two finite numbers > 0 (a figure size, say) as floats.
+
+    Examples
+    --------
+    >>> check_pair("figsize", [6, 4])
+    (6.0, 4.0)
+    """
+    try:
+        a, b = (float(v) for v in value)
+    except (TypeError, ValueError):
+        raise option_error(name, "two numbers > 0 such as (6, 4)", value) from None
+    return (check_number(name, a, above=0), check_number(name, b, above=0))

@@ -485,3 +485,21 @@ def test_demo_on_a_grid_map_file(capsys, tmp_path, grid_files):
     assert rc == 0, err
     assert (tmp_path / "out" / "demo_wall.png").is_file()
     assert "astar" in out and "visibility_graph" in out
+
+
+def test_demo_query_points_are_free_in_the_raster_too():
+    from gridbridge.bridge.compare import demo_grid
+    from polyplan.cli import _demo_query
+
+    office = polyplan.datasets.load("office")
+    raster = demo_grid(office)
+    start, goal = _demo_query(office, "office", raster.is_free_point)
+    assert (start.tolist(), goal.tolist()) == ([2.0, 2.0], [27.0, 17.0])  # the chosen query
+    # A raster in which the chosen start is blocked: the demo picks points free in both.
+    blocked = raster.blocked.copy()
+    blocked[tuple(raster.world_to_cell((2.0, 2.0)))] = True
+    coarse = gridbridge.OccupancyGrid(blocked, resolution=raster.resolution,
+                                      origin=raster.origin)
+    ends = _demo_query(office, "office", coarse.is_free_point)
+    assert office.contains(np.array(ends)).all() and coarse.is_free_point(np.array(ends)).all()
+    assert ends[0].tolist() != [2.0, 2.0]

@@ -11,7 +11,7 @@ import gridbridge
 import polyplan
 import polyplan.testing
 from gridbridge import ComparisonRow, comparison_table
-from gridbridge.bridge.compare import demo_rows
+from gridbridge.bridge.compare import demo_grid, demo_rows
 from polyplan import InvalidOptionError
 
 OFFICE = ((2.0, 2.0), (27.0, 17.0))
@@ -98,12 +98,23 @@ def test_table_and_dict(rows):
 
 def test_demo_rows_run_every_registered_grid_planner(office):
     out = demo_rows(office, *OFFICE)
-    names = [label.split("@")[0] for label, *_ in out]
-    assert names == list(gridbridge.PLANNERS)
-    assert all(res.ok for _, res, _, _ in out)
+    assert [r.planner for r in out] == list(gridbridge.PLANNERS)
+    assert all(r.result is not None and r.result.ok for r in out)
     # The grid is about 1/200 of the map's extent, rounded to 1, 2 or 5 times a power of
     # ten: the office (30 m) gets 10 cm cells.
-    assert {label.split("@")[1] for label, *_ in out} == {"0.1"}
+    assert {r.resolution for r in out} == {0.1} == {demo_grid(office).resolution}
+
+
+def test_demo_rows_keep_a_planner_whose_end_is_blocked_with_the_reason(office):
+    grid = demo_grid(office)
+    # A free point of the map in a blocked cell of the conservative raster: next to a wall.
+    pts = office.sample_free(4000, seed=3)
+    cells_free = grid.is_free_point(pts)
+    start = pts[~cells_free][0]
+    out = demo_rows(office, start, OFFICE[1])
+    assert [r.planner for r in out] == list(gridbridge.PLANNERS)
+    assert all(r.status == "invalid_query" and r.result is None and "blocked" in r.note
+               for r in out)
 
 
 def test_compare_on_a_grid_names_vectorize():

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from gridbridge import AStar, MapChange, Navigation, OccupancyGrid, animate, navigate, rasterize
-from gridbridge.replanning.navigate import NAV_PLANNERS
+from gridbridge.replanning.navigate import NAV_PLANNERS, FrameLog
 from polyplan import InvalidOptionError, InvalidQueryError, Status, datasets
 
 
@@ -317,3 +317,50 @@ def test_map_change_state_is_checked():
     grid = OccupancyGrid(np.zeros((5, 5), bool))
     with pytest.raises(InvalidOptionError, match="MapChange.blocked must be True"):
         navigate(grid, (0.5, 0.5), (4.5, 4.5), changes=[(0, [(2, 2)], "yes")])
+
+
+@pytest.mark.parametrize("planner", NAV_PLANNERS)
+def test_recorded_frames_are_stored_as_changes_and_rebuilt_exactly(planner, monkeypatch):
+    rng = np.random.default_rng(4)
+    blocked = rng.random((120, 120)) < 0.2
+    blocked[0, 0] = blocked[-1, -1] = False
+    grid = OccupancyGrid(blocked)
+    ends = ((0.5, 0.5), (119.5, 119.5))
+    nav = navigate(grid, *ends, planner=planner, record=True, sensor_radius=3)
+    n = len(nav.frames)
+    assert n > 2 * FrameLog.EVERY
+    # The same run with a full copy at every frame is the reference of every rebuilt frame.
+    monkeypatch.setattr(FrameLog, "EVERY", 1)
+    ref = navigate(grid, *ends, planner=planner, record=True, sensor_radius=3)
+    assert len(ref.frames) == n
+    for i in (0, 1, 63, 64, 65, n // 2, n - 1):
+        a, b = nav.frames[i], ref.frames[i]
+        assert (a.cell, a.moves) == (b.cell, b.moves)
+        np.testing.assert_array_equal(a.known, b.known)
+        np.testing.assert_array_equal(a.values, b.values)
+        np.testing.assert_array_equal(a.plan, b.plan)
+        assert (a.rhs is None) == (b.rhs is None)
+        if a.rhs is not None:
+            np.testing.assert_array_equal(a.rhs, b.rhs)
+    every_third = nav.frames[::3]
+    assert len(every_third) == len(range(0, n, 3))
+    np.testing.assert_array_equal(every_third[5].values, ref.frames[15].values)
+    # Copies of the grid-sized arrays at every frame would hold this many bytes.
+    copies = n * grid.blocked.size * (1 + 8 * (2 if planner == "dstar_lite" else 1))
+    assert nav.frames.nbytes < 0.25 * copies
+
+
+def test_animate_takes_figsize_and_dpi(tmp_path):
+    pytest.importorskip("matplotlib")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from PIL import Image
+
+    nav = navigate(corridor_world(), (0.5, 0.5), (14.5, 0.5), record=True)
+    _, saved = animate(nav, path=tmp_path / "run.strip", max_strip=3, figsize=(2, 1.5), dpi=40)
+    with Image.open(saved) as img:
+        assert img.size == (3 * 2 * 40, 1.5 * 40)
+    for bad in ({"figsize": (2,)}, {"figsize": (0, 1)}, {"dpi": -1}, {"figsize": "big"}):
+        with pytest.raises(InvalidOptionError, match="figsize|dpi"):
+            animate(nav, path=tmp_path / "x.strip", **bad)
