@@ -25,7 +25,7 @@ from gridbridge.io.image import decode_image, encode_image
 from gridbridge.io.movingai import PASSABLE, decode_movingai, encode_movingai
 from gridbridge.io.ros import decode_ros, encode_ros
 from gridbridge.moves import MovementRule
-from polyplan.core import check_number, check_type, check_xy, option_error
+from polyplan.core import check_number, check_points, check_type, check_xy, option_error
 from polyplan.errors import InvalidMapError, InvalidQueryError
 from polyplan.io.files import PathLike, write_bytes
 
@@ -235,8 +235,8 @@ class OccupancyGrid:
         of shape (N, 2) give cells of shape (N, 2). A point on a cell edge belongs to the
         cell above/right of it.
         """
+        pts = check_points(points, "points")
         given = np.asarray(points, dtype=float)
-        pts = given.reshape(-1, 2)
         ox, oy = self._origin
         # The tiny nudge keeps a point on a grid line (0.3 / 0.1 = 2.9999999999999996) in
         # the cell above/right of the line, as documented.
@@ -250,8 +250,8 @@ class OccupancyGrid:
     def cell_to_world(self, cells: Any) -> np.ndarray:
         """World centres ``(x, y)`` of cells ``(row, col)``: shape (2,) for one cell,
         (N, 2) for cells of shape (N, 2)."""
+        rc = check_points(cells, "cells")
         given = np.asarray(cells, dtype=float)
-        rc = given.reshape(-1, 2)
         ox, oy = self._origin
         out = np.column_stack([ox + (rc[:, 1] + 0.5) * self._resolution,
                                oy + (rc[:, 0] + 0.5) * self._resolution])
@@ -316,9 +316,9 @@ class OccupancyGrid:
     def is_free_point(self, points: Any) -> np.ndarray | bool:
         """Whether world points ``(x, y)`` lie in free cells of the grid: a bool for one
         point, a bool array (N,) for points of shape (N, 2) (see :meth:`is_free`)."""
-        given = np.asarray(points, dtype=float)
-        free = self.is_free(np.atleast_2d(self.world_to_cell(given)))
-        return bool(free[0]) if given.ndim == 1 and given.size == 2 else free
+        cells = self.world_to_cell(points)
+        free = self.is_free(np.atleast_2d(cells))
+        return bool(free[0]) if cells.ndim == 1 else free
 
     def check_point(self, point: Any, role: str = "point", *,
                     blocked: np.ndarray | None = None) -> tuple[np.ndarray, tuple[int, int]]:

@@ -82,7 +82,8 @@ class MovementRule:
     corner_cutting: bool = False
 
     def __post_init__(self) -> None:
-        if isinstance(self.connectivity, bool) or self.connectivity not in (4, 8):
+        if not isinstance(self.connectivity, int | np.integer) or isinstance(
+                self.connectivity, bool) or self.connectivity not in (4, 8):
             raise option_error("connectivity", "4 or 8", self.connectivity)
         object.__setattr__(self, "corner_cutting",
                            check_flag("corner_cutting", self.corner_cutting))

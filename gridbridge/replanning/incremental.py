@@ -174,7 +174,9 @@ def _key_of(u, r, c, g, rhs, tr, tc, km, hmode):
     return m + heuristic(r, c, tr, tc, hmode) + km, m
 
 
-@nb.njit(cache=True)
+# Inlined, as _best_rhs: a compiled call that returns the heap array costs reference
+# counting on every neighbour update, a large part of D* Lite's time per expansion.
+@nb.njit(cache=True, inline="always")
 def _update_vertex(u, r, c, g, rhs, key, heap, size, tr, tc, km, hmode):
     """UpdateVertex: (re)queue ``u`` (at ``(r, c)``) when inconsistent, unqueue it (lazily)
     otherwise. Returns ``(heap, size, pushed)``."""
@@ -192,7 +194,7 @@ def _update_vertex(u, r, c, g, rhs, key, heap, size, tr, tc, km, hmode):
     return heap, size, 0
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def _best_rhs(u, g, cost, masks, cols, drs, dcs, steps):
     """min over the neighbours v of c(u, v) + g(v)."""
     best = _INF

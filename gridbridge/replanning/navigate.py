@@ -360,6 +360,8 @@ def navigate(true_grid: OccupancyGrid, start: Any, goal: Any, *,
         sensor_radius = 1.5 * res
     sensor_radius = check_number("sensor_radius", sensor_radius, minimum=res * (1 - 1e-9),
                                  fix="the robot must sense at least its 4 neighbours")
+    # Beyond the grid's diagonal a robot senses every cell: the same as the diagonal.
+    sensor_radius = min(sensor_radius, res * (math.hypot(*true_grid.shape) + 2))
     lookahead = check_int("lookahead", lookahead, minimum=1)
     record = check_flag("record", record)
     shape = true_grid.shape

@@ -30,8 +30,8 @@ import numpy as np
 
 from polyplan.errors import InvalidOptionError, InvalidQueryError
 
-__all__ = ["check_flag", "check_choice", "check_int", "check_number", "check_pair", "check_type",
-           "check_budget", "check_xy", "option_error"]
+__all__ = ["check_flag", "check_choice", "check_int", "check_number", "check_pair",
+           "check_points", "check_type", "check_budget", "check_xy", "option_error"]
 
 
 def option_error(name: str, requirement: str, value: Any, fix: str = "") -> InvalidOptionError:
@@ -78,21 +78,24 @@ def check_int(name: str, value: Any, *, minimum: int | None = None, fix: str = "
 
 
 def check_number(name: str, value: Any, *, minimum: float | None = None,
-                 above: float | None = None, allow_none: bool = False,
-                 fix: str = "") -> float | None:
-    """``value`` as a float; it must be a finite real number, ``>= minimum`` and ``> above``
-    when those are given (``None`` passes through when ``allow_none``)."""
+                 above: float | None = None, maximum: float | None = None,
+                 allow_none: bool = False, fix: str = "") -> float | None:
+    """``value`` as a float; it must be a finite real number, ``>= minimum``, ``> above`` and
+    ``<= maximum`` when those are given (``None`` passes through when ``allow_none``)."""
     if value is None and allow_none:
         return None
     ok = not isinstance(value, bool | np.bool_) and isinstance(value, int | float | np.number) \
         and not isinstance(value, complex | np.complexfloating) and math.isfinite(value) \
-        and (minimum is None or value >= minimum) and (above is None or value > above)
+        and (minimum is None or value >= minimum) and (above is None or value > above) \
+        and (maximum is None or value <= maximum)
     if not ok:
         what = "a finite number"
         if minimum is not None:
             what += f" >= {minimum:g}"
         if above is not None:
             what += f" > {above:g}"
+        if maximum is not None:
+            what += f" <= {maximum:g}"
         if allow_none:
             what += " or None"
         raise option_error(name, what, value, fix)
@@ -114,7 +117,8 @@ def check_budget(max_expansions: Any) -> int:
         raise InvalidQueryError(
             f"max_expansions must be a positive integer or None, got {max_expansions!r}"
         )
-    return int(max_expansions)
+    # A budget beyond what a compiled counter holds is no budget.
+    return min(int(max_expansions), 2**62)
 
 
 def check_xy(point: Any, role: str = "point") -> np.ndarray:
@@ -134,6 +138,32 @@ def check_xy(point: Any, role: str = "point") -> np.ndarray:
         raise InvalidQueryError(f"{role} must be a pair of finite numbers (x, y), got "
                                 f"{point!r:.120}")
     return p
+
+
+def check_points(points: Any, what: str = "points") -> np.ndarray:
+    """World points as a float array of shape (N, 2); one point ``(x, y)`` gives (1, 2).
+
+    Raises
+    ------
+    InvalidQueryError
+        Unless they are (x, y) pairs of finite numbers; the message names ``what``.
+
+    Examples
+    --------
+    >>> check_points((1, 2)).tolist(), check_points([(0, 0), (3, 4)]).shape
+    ([[1.0, 2.0]], (2, 2))
+    """
+    try:
+        pts = np.asarray(points, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InvalidQueryError(f"{what} must be (x, y) pairs, got {points!r:.80}") from exc
+    if pts.ndim == 1 and pts.shape == (2,):
+        pts = pts[None, :]
+    if pts.ndim != 2 or pts.shape[1] != 2:
+        raise InvalidQueryError(f"{what} must have shape (N, 2) or (2,), got {pts.shape}")
+    if not np.isfinite(pts).all():
+        raise InvalidQueryError(f"{what} holds a non-finite coordinate; all must be finite")
+    return pts
 
 
 def check_pair(name: str, value: Any) -> tuple[float, float]:

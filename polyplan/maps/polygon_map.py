@@ -27,7 +27,7 @@ import shapely
 from shapely.geometry import LinearRing, MultiPolygon, Polygon, box
 from shapely.geometry.base import BaseGeometry
 
-from polyplan.core.validation import check_int, check_number, check_xy
+from polyplan.core.validation import check_int, check_number, check_points, check_xy
 from polyplan.errors import InvalidMapError, InvalidOptionError, InvalidQueryError
 from polyplan.io.geojson import read_geojson, write_geojson
 from polyplan.io.wkt import read_wkt
@@ -677,7 +677,7 @@ class PolygonMap:
         -------
         ndarray of bool, shape (N,)
         """
-        pts = _points(points, "points")
+        pts = check_points(points, "points")
         inside = shapely.intersects_xy(self._free, pts[:, 0], pts[:, 1])
         if not inside.all():
             # A point an ulp outside an edge (an interpolated edge point, a translated map) is
@@ -710,7 +710,7 @@ class PolygonMap:
         >>> pmap.segments_free([(0, 0), (0, 1)], [(3, 3), (3, 1)]).tolist()
         [False, True]
         """
-        pa, pb = _points(a, "a"), _points(b, "b")
+        pa, pb = check_points(a, "a"), check_points(b, "b")
         if len(pa) != len(pb):
             raise InvalidQueryError(
                 f"a and b must hold the same number of points, got {len(pa)} and {len(pb)}"
@@ -748,7 +748,7 @@ class PolygonMap:
     def describe_point(self, point: Any) -> str:
         """Where a point lies: ``"in free space"``, ``"inside obstacle 3"`` or
         ``"outside the boundary"``."""
-        p = _points(point, "point")[0]
+        p = check_points(point, "point")[0]
         if self.contains(p)[0]:
             return "in free space"
         pt = shapely.Point(p)
@@ -798,7 +798,7 @@ class PolygonMap:
         >>> pmap.clearance_at((5, 3.5))
         (0.5, 'obstacle 0')
         """
-        p = _points(point, "point")[0]
+        p = check_points(point, "point")[0]
         pt = shapely.Point(p)
         best = (float(self._boundary.exterior.distance(pt)), "the boundary")
         if self._obstacles:
@@ -1169,17 +1169,3 @@ def _add_holes(free: Any, holes: list[Polygon]) -> Any:
         out.append(Polygon(comp.exterior.coords, [r.coords for r in comp.interiors] + mine)
                    if mine else comp)
     return MultiPolygon(out) if len(out) > 1 else out[0]
-
-
-def _points(points: Any, what: str) -> np.ndarray:
-    try:
-        pts = np.asarray(points, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidQueryError(f"{what} must be (x, y) pairs, got {points!r:.80}") from exc
-    if pts.ndim == 1 and pts.shape == (2,):
-        pts = pts[None, :]
-    if pts.ndim != 2 or pts.shape[1] != 2:
-        raise InvalidQueryError(f"{what} must have shape (N, 2) or (2,), got {pts.shape}")
-    if not np.isfinite(pts).all():
-        raise InvalidQueryError(f"{what} holds a non-finite coordinate; all must be finite")
-    return pts

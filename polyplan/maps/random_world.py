@@ -90,8 +90,10 @@ def random_world(
     n_obstacles = check_int("n_obstacles", n_obstacles, minimum=0)
     seed = check_int("seed", seed, minimum=0, fix="give a whole number, such as seed=1")
     # Below about 1e-150 the squared distances of the placement test underflow to zero.
-    size = check_number("size", size, minimum=1e-100,
-                        fix="give the world's side in map units, at least 1e-100")
+    # Below about 1e-150 the squared distances of the placement test underflow to zero; above
+    # 1e100 the areas overflow.
+    size = check_number("size", size, minimum=1e-100, maximum=1e100,
+                        fix="give the world's side in map units, from 1e-100 to 1e100")
     if not isinstance(coverage, int | float) or not 0 < coverage <= 0.5:
         raise InvalidOptionError(f"coverage must be in (0, 0.5], got {coverage!r}")
     kinds = tuple(kinds)

@@ -15,7 +15,7 @@ codecs :mod:`polyplan.io.polyanya_mesh` (Polyanya's format v2) and :mod:`polypla
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from functools import cached_property
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -61,6 +61,9 @@ def _vertex_table(vertices: Any) -> np.ndarray:
 def _cell_table(cells: Any, nv: int) -> tuple[np.ndarray, np.ndarray]:
     """All cells' vertex ids in one array, and where each cell starts in it."""
     arrays = []
+    if isinstance(cells, str | bytes | dict) or not isinstance(cells, Iterable):
+        raise InvalidMapError(f"cells must be a list of cells (lists of vertex ids), got "
+                              f"{cells!r:.80}")
     for c, cell in enumerate(cells):
         a = np.asarray(cell).reshape(-1)
         if a.dtype.kind not in "iu":
