@@ -139,7 +139,8 @@ def path_length(path: np.ndarray) -> float:
     pts = np.asarray(path, dtype=float)
     if len(pts) < 2:
         return 0.0
-    return float(np.hypot(*np.diff(pts, axis=0).T).sum())
+    d = pts[1:] - pts[:-1]
+    return float(np.hypot(d[:, 0], d[:, 1]).sum())
 
 
 @dataclass(frozen=True)
@@ -176,8 +177,13 @@ class PlanResult:
     stats: SearchStats = field(default_factory=SearchStats)
 
     def __post_init__(self) -> None:
-        pts = np.array(self.path, dtype=float).reshape(-1, 2)
-        pts.setflags(write=False)
+        pts = self.path
+        # An array that owns its memory and is read-only already is kept (a planner's own);
+        # anything else is copied, so the result never aliases the caller's data.
+        if not (isinstance(pts, np.ndarray) and pts.dtype == np.float64 and pts.ndim == 2
+                and pts.shape[1:] == (2,) and pts.base is None and not pts.flags.writeable):
+            pts = np.array(pts, dtype=float).reshape(-1, 2)
+            pts.setflags(write=False)
         object.__setattr__(self, "path", pts)
         if self.status is Status.SOLVED and len(pts) < 2:
             raise ValueError("a solved PlanResult needs a path of at least 2 points")

@@ -13,11 +13,11 @@ half the expansions.
 from __future__ import annotations
 
 import time
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 
-from polyplan.core import BuildStats, Plan, Status, check_choice
+from polyplan.core import BuildStats, Plan, Status, check_choice, check_xy
 from polyplan.maps import PolygonMap
 from polyplan.meshes.navmesh import NavMesh
 from polyplan.meshes.portal_graph import PortalGraph, canonical
@@ -119,8 +119,11 @@ class CellDecomposition(PolygonPlanner):
     def __repr__(self) -> str:
         return f"CellDecomposition({self.pmap!r}, kind={self.kind!r}) with {self.mesh!r}"
 
+    def _check_ends(self, start: Any, goal: Any) -> tuple[np.ndarray, np.ndarray]:
+        return check_xy(start, "start"), check_xy(goal, "goal")  # the mesh locates them
+
     def _plan(self, s: np.ndarray, t: np.ndarray, budget: int) -> Plan:
-        (cs, ct), _ = self.mesh.locate_ends(s, t)
+        (cs, ct), _ = self.mesh.locate_ends(s, t, self.pmap)
         a, b, ca, cb, flip = canonical(s, t, cs, ct)
         out = self._portals.search(a, b, ca, cb, budget)
         extra = {"start_cell": cs, "goal_cell": ct}

@@ -28,7 +28,7 @@ from typing import Any, ClassVar
 import numba as nb
 import numpy as np
 
-from polyplan.core import BuildStats, Plan, Status
+from polyplan.core import BuildStats, Plan, Status, check_xy
 from polyplan.errors import InvalidQueryError
 from polyplan.kernels.arrays import append
 from polyplan.maps import PolygonMap
@@ -311,10 +311,13 @@ class Funnel(PolygonPlanner):
                                     "after it; give the portals A* crossed, in order")
         return walk.tolist(), self.mesh.vertices[ends]
 
+    def _check_ends(self, start: Any, goal: Any) -> tuple[np.ndarray, np.ndarray]:
+        return check_xy(start, "start"), check_xy(goal, "goal")  # the mesh locates them
+
     def _plan(self, s: np.ndarray, t: np.ndarray, budget: int) -> Plan:
+        (cs, ct), _ = self.mesh.locate_ends(s, t, self.pmap)
         if self.pmap.segments_free(s, t)[0]:
             return Plan.straight(s, t, channel_cells=0)
-        (cs, ct), _ = self.mesh.locate_ends(s, t)
         a, b, ca, cb, flip = canonical(s, t, cs, ct)
         out = self._portals.search(a, b, ca, cb, budget)
         extra: dict[str, Any] = {"start_cell": cs, "goal_cell": ct}
@@ -340,7 +343,7 @@ class Funnel(PolygonPlanner):
         True
         """
         s, t = self._check_ends(start, goal)
-        (cs, ct), _ = self.mesh.locate_ends(s, t)
+        (cs, ct), _ = self.mesh.locate_ends(s, t, self.pmap)
         out = self._portals.search(s, t, cs, ct)
         if out.status is not Status.SOLVED:
             return []

@@ -557,8 +557,13 @@ class NavMesh:
                 out[i] = h[0]
         return out, hits
 
-    def locate_ends(self, start: np.ndarray, goal: np.ndarray) -> tuple[list[int], list[list[int]]]:
+    def locate_ends(self, start: np.ndarray, goal: np.ndarray, pmap: PolygonMap | None = None
+                    ) -> tuple[list[int], list[list[int]]]:
         """The cells of a query's start and goal (:meth:`locate_all`).
+
+        The cells cover the map's closed free space to its tolerance, so a mesh planner
+        needs no other test of its query points: with ``pmap``, an end in no cell is checked
+        against the map, whose message says where it lies (inside obstacle 3, ...).
 
         Returns
         -------
@@ -570,12 +575,14 @@ class NavMesh:
         Raises
         ------
         InvalidQueryError
-            When an end lies in no cell: it is in the map's free space (a planner checked
-            that) but the mesh does not cover it there.
+            When an end lies in no cell: outside the map's free space (named by ``pmap``),
+            or in it but where the mesh does not cover it.
         """
         cells, hits = self.locate_all([start, goal])
-        for role, c in zip(("start", "goal"), cells.tolist(), strict=True):
+        for role, p, c in zip(("start", "goal"), (start, goal), cells.tolist(), strict=True):
             if c < 0:
+                if pmap is not None:
+                    pmap.check_point(p, role)
                 raise InvalidQueryError(f"{role} lies in free space but in no cell of the "
                                         "mesh; is the mesh built for this map?")
         return cells.tolist(), hits

@@ -60,6 +60,7 @@ from polyplan.core import (
     PlanResult,
     Status,
     check_flag,
+    check_xy,
 )
 from polyplan.kernels.heap import first as leaves_first
 from polyplan.kernels.heap import heap_new, heap_pop, heap_push, heap_top
@@ -663,6 +664,9 @@ class Polyanya(PolygonPlanner):
         """
         return self._query(start, goal, max_expansions, trace=check_flag("trace", trace))
 
+    def _check_ends(self, start: Any, goal: Any) -> tuple[np.ndarray, np.ndarray]:
+        return check_xy(start, "start"), check_xy(goal, "goal")  # the mesh locates them
+
     def _plan(self, s: np.ndarray, t: np.ndarray, budget: int, trace: bool = False) -> Plan:
         sx, sy = float(s[0]), float(s[1])
         gx, gy = float(t[0]), float(t[1])
@@ -670,9 +674,9 @@ class Polyanya(PolygonPlanner):
         if trace:
             extra["expanded"] = np.empty((0, 6))
             extra["expanded_cells"] = np.empty(0, dtype=np.int64)
+        _, hits = self.mesh.locate_ends(s, t, self.pmap)
         if (sx, sy) == (gx, gy) or self.pmap.segments_free(s, t)[0]:
             return Plan.straight(s, t, **extra)
-        _, hits = self.mesh.locate_ends(s, t)
         code, pts, exp, gen, rows = _search(
             self._tables, sx, sy, np.array(hits[0], dtype=np.int64), gx, gy,
             np.array(hits[1], dtype=np.int64), budget, bool(trace), self._bound)

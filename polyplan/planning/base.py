@@ -64,13 +64,25 @@ class PolygonPlanner(PlannerBase):
         return f"{type(self).__name__}({self.pmap!r})"
 
     def _check_ends(self, start: Any, goal: Any) -> tuple[np.ndarray, np.ndarray]:
+        # Both points in one vectorised test: the common case costs one shapely call.
+        try:
+            pts = np.array([start, goal], dtype=float)
+        except (TypeError, ValueError):
+            pts = None
+        if pts is not None and pts.shape == (2, 2) and np.isfinite(pts).all() \
+                and self.pmap.contains(pts).all():
+            return pts[0], pts[1]
+        # The per-point checks word the errors.
         return self.pmap.check_point(start, "start"), self.pmap.check_point(goal, "goal")
 
     def _finish(self, plan: Plan, s: np.ndarray, t: np.ndarray, elapsed: float) -> PlanResult:
         stats = SearchStats(plan.expansions, plan.generated, elapsed, plan.extra)
         if plan.status is not Status.SOLVED:
             return PlanResult.failed(plan.status, self.name, stats)
-        path = np.array(plan.path, dtype=float).reshape(-1, 2)
+        path = np.array(plan.path, dtype=float)
+        if path.ndim != 2:
+            path = path.reshape(-1, 2).copy()
         # The exact query points, not their round trip through a kernel or an overlay.
         path[0], path[-1] = s, t
+        path.setflags(write=False)  # owned and read-only: the result keeps it uncopied
         return PlanResult.solved(path, self.name, stats)

@@ -210,17 +210,21 @@ class Overlay:
         """Join overlay node ``k`` to the given graph ids (base or overlay), at Euclidean
         weights unless ``weights`` are given."""
         dst = np.asarray(nodes, dtype=np.int64).reshape(-1)
-        self.link_pairs(np.full(len(dst), self.node(k), np.int64), dst, weights)
+        src = np.full(len(dst), self.node(k), np.int64)
+        if weights is None:  # the usual case, without link_pairs' conversions
+            self._src.append(src)
+            self._dst.append(dst)
+            self._w.append(np.full(len(dst), np.nan))
+        else:
+            self.link_pairs(src, dst, weights)
 
     def link_pairs(self, src, dst, weights=None) -> None:
         """Join graph ids ``src[i]`` and ``dst[i]`` (at Euclidean weights unless given)."""
         src = np.asarray(src, dtype=np.int64).reshape(-1)
         dst = np.asarray(dst, dtype=np.int64).reshape(-1)
-        if weights is None:
-            w = np.hypot(*(self.position(src) - self.position(dst)).T) if len(src) \
-                else np.empty(0)
-        else:
-            w = np.broadcast_to(np.asarray(weights, dtype=float), src.shape)
+        # NaN marks a Euclidean weight: all of them are measured at once in arrays().
+        w = np.full(len(src), np.nan) if weights is None else \
+            np.broadcast_to(np.asarray(weights, dtype=float), src.shape)
         self._src.append(src)
         self._dst.append(dst)
         self._w.append(w)
@@ -240,6 +244,13 @@ class Overlay:
         total = self.base.n + len(self.pos)
         if self._src:
             src, dst, w = (np.concatenate(a) for a in (self._src, self._dst, self._w))
+            euclid = np.isnan(w)
+            if euclid.all():  # the usual case: no weight was given
+                d = self.position(src) - self.position(dst)
+                w = np.hypot(d[:, 0], d[:, 1])
+            elif euclid.any():
+                d = self.position(src[euclid]) - self.position(dst[euclid])
+                w[euclid] = np.hypot(d[:, 0], d[:, 1])
         else:
             src = dst = np.empty(0, np.int64)
             w = np.empty(0)
