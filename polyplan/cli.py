@@ -337,7 +337,7 @@ def _save_figure(pmap: PolygonMap, results: Sequence[PlanResult], roadmap: Any,
     fig = Figure(figsize=_default_figsize(pmap), layout="tight")
     FigureCanvasAgg(fig)
     ax = fig.add_subplot()
-    plot(pmap, *results, roadmap=roadmap, ax=ax, title=title, labels=labels)
+    plot(pmap, *results, roadmap=roadmap, ax=ax, title=title, labels=labels, legend="right")
     try:
         fig.savefig(path, dpi=120, bbox_inches="tight", pad_inches=0.15)
     except OSError as exc:

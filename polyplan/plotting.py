@@ -132,7 +132,7 @@ def plot(
     show_vertices: bool = False,
     labels: Sequence[str] | None = None,
     title: str | None = None,
-    legend: str = "right",
+    legend: str | None = None,
 ) -> Axes:
     """Draw a polygon map, optionally a roadmap, and the paths of planner results.
 
@@ -161,10 +161,11 @@ def plot(
         one planner is run with different options).
     title : str, optional
         Axes title; defaults to ``pmap.name``. Pass ``""`` for none.
-    legend : {"right", "below", "inside", "none"}, default "right"
+    legend : {"right", "below", "inside", "none"}, optional
         Where the legend goes: outside the map to its right, under it in columns (for
         panels side by side, where a legend on the right would cover the next panel), in
-        the map's emptiest corner, or nowhere. Outside legends are part of the axes' layout
+        the map's emptiest corner, or nowhere. By default "right" on a figure of its own
+        and "below" on an ``ax`` the caller laid out. Outside legends are part of the axes' layout
         box, so ``layout="constrained"`` or ``bbox_inches="tight"`` keep them in the figure.
 
     Returns
@@ -193,6 +194,8 @@ def plot(
     from matplotlib.lines import Line2D
 
     check_type("pmap", pmap, PolygonMap, "a polyplan.PolygonMap")
+    if legend is None:
+        legend = "right" if ax is None else "below"
     check_choice("legend", legend, ("right", "below", "inside", "none"))
     for i, res in enumerate(results):
         if not isinstance(res, PlanResult):

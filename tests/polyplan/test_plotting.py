@@ -193,3 +193,25 @@ def test_roadmap_without_positions(world):
     pmap, _, res = world
     with pytest.raises(polyplan.InvalidOptionError, match="'pos'"):
         polyplan.plot(pmap, res, roadmap=nx.path_graph(3))
+
+
+def test_legend_stays_in_its_panel_in_subplot_layouts(world):
+    pmap, _, res = world
+    fig, axes = plt.subplots(1, 2, figsize=(8, 4), layout="constrained")
+    for ax in axes:
+        polyplan.plot(pmap, res, ax=ax)
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    for ax in axes:
+        legend = ax.get_legend().get_window_extent(renderer)
+        box_ = ax.get_window_extent(renderer)
+        # Under its own map, within the map's width: never over the next panel.
+        assert legend.y1 <= box_.y0 + 1 and box_.x0 - 1 <= legend.x0 <= legend.x1 <= box_.x1 + 1
+        figure = fig.bbox
+        assert legend.y0 >= figure.y0 - 1  # and inside the figure
+    alone = polyplan.plot(pmap, res)  # a figure of its own: the legend on the right
+    alone.figure.canvas.draw()
+    r = alone.figure.canvas.get_renderer()
+    assert alone.get_legend().get_window_extent(r).x0 >= alone.get_window_extent(r).x1 - 1
+    with pytest.raises(polyplan.InvalidOptionError, match="legend"):
+        polyplan.plot(pmap, res, legend="top")
