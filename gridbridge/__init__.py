@@ -56,6 +56,7 @@ from gridbridge.planners import (
 from gridbridge.plotting import grid_png, plot
 from gridbridge.replanning import (
     DStarLite,
+    FrameLog,
     LPAStar,
     LRTAStar,
     MapChange,
@@ -86,6 +87,7 @@ __all__ = [
     "LPAStar",
     "LRTAStar",
     "LazyThetaStar",
+    "FrameLog",
     "MapChange",
     "MovementRule",
     "Navigation",

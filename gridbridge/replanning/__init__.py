@@ -8,8 +8,9 @@
   (:mod:`~gridbridge.replanning.lrta_star`) and :class:`RTAAStar`
   (:mod:`~gridbridge.replanning.rtaa_star`);
 * :func:`navigate` (a robot that senses, replans and moves) with :class:`MapChange`,
-  :class:`Navigation` and :class:`Frame` (:mod:`~gridbridge.replanning.navigate`), driving
-  the planners through the agents of :mod:`~gridbridge.replanning.agents`.
+  :class:`Navigation`, :class:`Frame` and :class:`FrameLog`
+  (:mod:`~gridbridge.replanning.navigate`), driving the planners through the agents of
+  :mod:`~gridbridge.replanning.agents`.
 
 Recorded navigations are drawn by :func:`gridbridge.animate` (:mod:`gridbridge.animation`).
 """
@@ -19,9 +20,9 @@ from __future__ import annotations
 from gridbridge.replanning.dstar_lite import DStarLite
 from gridbridge.replanning.lpa_star import LPAStar
 from gridbridge.replanning.lrta_star import LRTAStar
-from gridbridge.replanning.navigate import Frame, MapChange, Navigation, navigate
+from gridbridge.replanning.navigate import Frame, FrameLog, MapChange, Navigation, navigate
 from gridbridge.replanning.realtime import RealTimeRun
 from gridbridge.replanning.rtaa_star import RTAAStar
 
-__all__ = ["DStarLite", "Frame", "LPAStar", "LRTAStar", "MapChange", "Navigation", "RTAAStar",
-           "RealTimeRun", "navigate"]
+__all__ = ["DStarLite", "Frame", "FrameLog", "LPAStar", "LRTAStar", "MapChange", "Navigation",
+           "RTAAStar", "RealTimeRun", "navigate"]
