@@ -9,6 +9,8 @@
   flat tables Polyanya's compiled search reads;
 * :mod:`~polyplan.meshes.portal_graph`: the graph on a mesh's portals and its search between
   two points, shared by the two planners below that run A* on it;
+* :class:`~polyplan.meshes.mesh_planner.MeshPlanner`: their base, which lets the mesh
+  locate (and so check) a query's ends;
 * :class:`CellDecomposition`: the textbook roadmap of cell centroids and portal midpoints;
 * :class:`Funnel`: A* to a channel of cells, then the funnel algorithm;
 * :class:`Polyanya`: optimal any-angle search on the mesh.

@@ -13,15 +13,16 @@ half the expansions.
 from __future__ import annotations
 
 import time
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 
-from polyplan.core import BuildStats, Plan, Status, check_choice, check_xy
+from polyplan.core import BuildStats, Plan, Status, check_choice
 from polyplan.maps import PolygonMap
+from polyplan.meshes.mesh_planner import MeshPlanner
 from polyplan.meshes.navmesh import NavMesh
 from polyplan.meshes.portal_graph import PortalGraph, canonical
-from polyplan.planning import PolygonPlanner, register
+from polyplan.planning import register
 from polyplan.planning.roadmap import make_roadmap
 
 __all__ = ["CellDecomposition"]
@@ -30,7 +31,7 @@ KINDS = ("trapezoidal", "triangulated")
 
 
 @register
-class CellDecomposition(PolygonPlanner):
+class CellDecomposition(MeshPlanner):
     """The textbook cell-decomposition roadmap: cell centroids and portal midpoints.
 
     Parameters
@@ -118,9 +119,6 @@ class CellDecomposition(PolygonPlanner):
 
     def __repr__(self) -> str:
         return f"CellDecomposition({self.pmap!r}, kind={self.kind!r}) with {self.mesh!r}"
-
-    def _check_ends(self, start: Any, goal: Any) -> tuple[np.ndarray, np.ndarray]:
-        return check_xy(start, "start"), check_xy(goal, "goal")  # the mesh locates them
 
     def _plan(self, s: np.ndarray, t: np.ndarray, budget: int) -> Plan:
         (cs, ct), _ = self.mesh.locate_ends(s, t, self.pmap)

@@ -28,13 +28,14 @@ from typing import Any, ClassVar
 import numba as nb
 import numpy as np
 
-from polyplan.core import BuildStats, Plan, Status, check_xy
+from polyplan.core import BuildStats, Plan, Status
 from polyplan.errors import InvalidQueryError
 from polyplan.kernels.arrays import append
 from polyplan.maps import PolygonMap
+from polyplan.meshes.mesh_planner import MeshPlanner
 from polyplan.meshes.navmesh import NavMesh
 from polyplan.meshes.portal_graph import PortalGraph, canonical
-from polyplan.planning import PolygonPlanner, register
+from polyplan.planning import register
 from polyplan.planning.roadmap import make_roadmap
 
 __all__ = ["Funnel", "funnel"]
@@ -232,7 +233,7 @@ def _channel_walk(portal_cells, portal_ends, ids, first_cell, last_cell, n_cells
 
 
 @register
-class Funnel(PolygonPlanner):
+class Funnel(MeshPlanner):
     """A* over the cells of a navigation mesh, then the funnel algorithm in the channel.
 
     Parameters
@@ -310,9 +311,6 @@ class Funnel(PolygonPlanner):
             raise InvalidQueryError(f"portal {ids[bad]} does not join the cells before and "
                                     "after it; give the portals A* crossed, in order")
         return walk.tolist(), self.mesh.vertices[ends]
-
-    def _check_ends(self, start: Any, goal: Any) -> tuple[np.ndarray, np.ndarray]:
-        return check_xy(start, "start"), check_xy(goal, "goal")  # the mesh locates them
 
     def _plan(self, s: np.ndarray, t: np.ndarray, budget: int) -> Plan:
         (cs, ct), _ = self.mesh.locate_ends(s, t, self.pmap)

@@ -60,14 +60,14 @@ from polyplan.core import (
     PlanResult,
     Status,
     check_flag,
-    check_xy,
 )
 from polyplan.kernels.heap import first as leaves_first
 from polyplan.kernels.heap import heap_new, heap_pop, heap_push, heap_top
 from polyplan.maps import PolygonMap
 from polyplan.meshes.analysis import MeshTables, mesh_tables
+from polyplan.meshes.mesh_planner import MeshPlanner
 from polyplan.meshes.navmesh import NavMesh
-from polyplan.planning import PolygonPlanner, register
+from polyplan.planning import register
 
 __all__ = ["Polyanya"]
 
@@ -570,7 +570,7 @@ def _search(m, sx, sy, s_hits, gx, gy, g_hits, budget, trace, bound):
 
 
 @register
-class Polyanya(PolygonPlanner):
+class Polyanya(MeshPlanner):
     """Optimal any-angle shortest paths on a navigation mesh (Polyanya).
 
     Parameters
@@ -663,9 +663,6 @@ class Polyanya(PolygonPlanner):
         True
         """
         return self._query(start, goal, max_expansions, trace=check_flag("trace", trace))
-
-    def _check_ends(self, start: Any, goal: Any) -> tuple[np.ndarray, np.ndarray]:
-        return check_xy(start, "start"), check_xy(goal, "goal")  # the mesh locates them
 
     def _plan(self, s: np.ndarray, t: np.ndarray, budget: int, trace: bool = False) -> Plan:
         sx, sy = float(s[0]), float(s[1])
