@@ -141,6 +141,17 @@ def _build_parser() -> argparse.ArgumentParser:
     plan.add_argument("--plot", type=Path, metavar="FILE", help="write a PNG of the path")
     plan.add_argument("--json", action="store_true", help="print the result as JSON")
 
+    bench = sub.add_parser("bench", help="run a benchmark suite (a TOML file)",
+                           description="Run a benchmark suite: every planner on every map "
+                                       "and query; write results.csv, results.json and "
+                                       "summary.txt.")
+    bench.add_argument("suite", metavar="SUITE.toml")
+    bench.add_argument("--out", default="bench_out", metavar="DIR",
+                       help="folder for the results (default: bench_out)")
+    bench.add_argument("--only", nargs="+", metavar="PLANNER", help="run only these planners")
+    bench.add_argument("--queries", type=int, metavar="N", help="queries per map")
+    bench.add_argument("--seed", type=int, metavar="S", help="seed of the queries")
+
     sub.add_parser("maps", help="list the shipped maps",
                    description="List the maps shipped with polyplan.")
     return parser
@@ -554,7 +565,21 @@ def _cmd_maps(args: argparse.Namespace) -> int:
     return 0
 
 
-_COMMANDS = {"demo": _cmd_demo, "plan": _cmd_plan, "maps": _cmd_maps}
+def _cmd_bench(args: argparse.Namespace) -> int:
+    from polyplan.bench import load_suite, run_suite, summary, write_results
+    from polyplan.bench.results import provenance
+
+    suite = load_suite(Path(args.suite))
+    seed = suite.seed if args.seed is None else args.seed
+    rows = run_suite(suite, only=args.only, queries=args.queries, seed=seed,
+                     progress=lambda what: print(f"{PROG} bench: {what}", file=sys.stderr))
+    out = write_results(rows, provenance(suite, seed), args.out)
+    print(summary(rows))
+    print(f"results: {out / 'results.csv'}")
+    return 0 if all(r["status"] in ("solved", "no_path") for r in rows) else 1
+
+
+_COMMANDS = {"demo": _cmd_demo, "plan": _cmd_plan, "bench": _cmd_bench, "maps": _cmd_maps}
 
 
 def main(argv: Sequence[str] | None = None) -> int:
