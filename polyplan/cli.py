@@ -226,14 +226,12 @@ def _as_polygon_map(world: Any) -> tuple[PolygonMap, Any]:
 
 
 def _planner_class(name: str) -> type:
-    if name in PLANNERS:
-        return PLANNERS[name]
-    import gridbridge
+    from gridbridge.bridge.registries import planner_class
 
-    if name in gridbridge.PLANNERS:
-        return gridbridge.PLANNERS[name]
-    raise UsageError(f"unknown planner {name!r}; choose one of {sorted(PLANNERS)} (polygon "
-                     f"maps) or {sorted(gridbridge.PLANNERS)} (grids)")
+    try:
+        return planner_class(name)
+    except PolyplanError as exc:
+        raise UsageError(str(exc)) from None
 
 
 def _setting(cls: type, world: Any, radius: float, resolution: float | None) -> tuple[Any, Any]:
@@ -399,21 +397,6 @@ def _run(cls: type, pmap: PolygonMap, start: Any,
     return planner, res, (t1 - t0) * 1e3, (t2 - t1) * 1e3
 
 
-def _warm_up(classes: Any) -> None:
-    """Build and query every planner once on a tiny map, so that the timed runs measure the
-    planners rather than the one-off loading of their compiled kernels."""
-    import gridbridge
-
-    tiny = PolygonMap([(0, 0), (4, 0), (4, 4), (0, 4)], [[(1, 1), (3, 1), (3, 3), (1, 3)]])
-    grid = gridbridge.OccupancyGrid(np.zeros((4, 4), bool))
-    for cls in classes:
-        try:
-            cls(grid if issubclass(cls, gridbridge.GridPlanner) else tiny).query((0.5, 0.5),
-                                                                                 (3.5, 3.5))
-        except PolyplanError:
-            pass  # the timed run reports the planner's error in its row
-
-
 def _checked_point(target: Any, point: Any, role: str) -> np.ndarray:
     """The point as a float array, checked to lie in the free space of a map or a grid."""
     if isinstance(target, PolygonMap):
@@ -437,6 +420,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     # imports gridbridge (an import-linter contract).
     import gridbridge
     from gridbridge.bridge.compare import demo_grid, demo_rows
+    from gridbridge.bridge.registries import warm_up
 
     raster = demo_grid(pmap)
     start, goal = _demo_query(pmap, None if _looks_like_file(args.map_name) else args.map_name,
@@ -453,7 +437,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 
     print(f"map {pmap.name or label}: {len(pmap.obstacles)} obstacles, "
           f"{len(pmap.vertices)} vertices; start {_fmt_point(start)} -> goal {_fmt_point(goal)}")
-    _warm_up(PLANNERS.values())
+    warm_up(PLANNERS.values())
     rows, roadmap, failed = [], None, False
     panels: dict[str, tuple[list[PlanResult], list[str]]] = {}
 
@@ -513,9 +497,11 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         ends = (args.start, args.goal)
     world = _load_map(args.map_name, args.resolution)
     target, build = _setting(cls, world, args.radius, args.resolution)
+    from gridbridge.bridge.registries import warm_up
+
     # Checked before the build, so a mistyped point costs nothing.
     start, goal = (_checked_point(target, p, role) for p, role in zip(ends, ("start", "goal")))
-    _warm_up([cls])
+    warm_up([cls])
     planner, res, build_ms, query_ms = _run(build, target, start, goal)
     if args.plot is not None:
         # The real obstacles, not the inflated ones, show the clearance the radius buys.

@@ -3,7 +3,9 @@
 * :func:`rasterize`: a polygon map (grown by a robot radius) to an occupancy grid;
 * :func:`vectorize`: an occupancy grid back to a polygon map;
 * :func:`simplify`: a grid path shortened by ray shooting;
-* :func:`compare` and :func:`comparison_table`: one query exactly and on grids.
+* :func:`compare` and :func:`comparison_table`: one query exactly and on grids;
+* :mod:`~gridbridge.bridge.registries`: one planner lookup across both registries and the
+  warm-up before anything is timed (used by the CLI and the bench harness too).
 """
 
 from __future__ import annotations

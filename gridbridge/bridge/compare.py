@@ -14,15 +14,14 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field, fields
 from typing import Any
 
-import numpy as np
-
 import polyplan
 from gridbridge.bridge.rasterize import rasterize
+from gridbridge.bridge.registries import warm_up
 from gridbridge.grid import OccupancyGrid
-from gridbridge.planners.base import PLANNERS, GridPlanner
+from gridbridge.planners.base import PLANNERS
 from polyplan.core import check_number
 from polyplan.core.result import PlanResult
-from polyplan.errors import InvalidQueryError, PolyplanError
+from polyplan.errors import InvalidQueryError
 from polyplan.maps.polygon_map import PolygonMap
 from polyplan.planning.base import check_map
 
@@ -139,7 +138,7 @@ def compare(
                 for r in resolutions]
     check_map(pmap)  # before inflate, so that a grid is told to be vectorised
     cspace = pmap.inflate(robot_radius) if robot_radius else pmap
-    _warm_up([exact_cls, *classes])
+    warm_up([exact_cls, *classes])
     t0 = time.perf_counter()
     exact_planner = exact_cls(cspace)
     t1 = time.perf_counter()
@@ -250,29 +249,6 @@ def demo_rows(pmap: PolygonMap, start: Any, goal: Any) -> list[ComparisonRow]:
     ``result`` None and the reason in ``note``.
     """
     res = demo_grid(pmap).resolution
-    _warm_up()
+    warm_up()
     rows = compare(pmap, start, goal, resolutions=(res,), planners=tuple(PLANNERS))
     return [r for r in rows if r.resolution is not None]
-
-
-_WARM: set[type] = set()
-
-
-def _warm_up(classes: Sequence[type] = ()) -> None:
-    """Build and query each planner class once on a tiny map, the first time it is timed in
-    this process: the first query pays for loading compiled kernels (10-50 ms, minutes when
-    numba compiles), which is not the planner's time. Default: every grid planner."""
-    tiny_grid = OccupancyGrid(np.zeros((4, 4), bool))
-    tiny_map = PolygonMap([(0, 0), (4, 0), (4, 4), (0, 4)],
-                                   [[(1, 1), (3, 1), (3, 3), (1, 3)]])
-    for cls in classes or PLANNERS.values():
-        if cls in _WARM:
-            continue
-        try:
-            if issubclass(cls, GridPlanner):
-                cls(tiny_grid).query((0.5, 0.5), (3.5, 2.5))
-            else:
-                cls(tiny_map).query((0.5, 0.5), (3.5, 3.5))
-        except PolyplanError:
-            pass  # the timed run reports what this planner makes of the real map
-        _WARM.add(cls)

@@ -137,18 +137,14 @@ class FrameLog(Sequence):
                plan: np.ndarray, rhs: np.ndarray | None, moves: int) -> None:
         """Record one frame (the arrays are read, not kept)."""
         i = len(self._steps)
+        state = (known.copy(), values.copy(), None if rhs is None else rhs.copy())
+        delta = None
         if i % self._every == 0 or self._last is None:
-            state = (known.copy(), values.copy(), None if rhs is None else rhs.copy())
             self._full[i] = state
-            delta = None
         else:
-            prev = self._last
-            delta = tuple((k, a.ravel()[k]) for a, b in zip((known, values), prev[:2])
-                          for k in [_changed(b, a)])
-            if rhs is not None:
-                k = _changed(prev[2], rhs)
-                delta += ((k, rhs.ravel()[k]),)
-            state = (known.copy(), values.copy(), None if rhs is None else rhs.copy())
+            # The changes from the frame before, per array (rhs only when there is one).
+            delta = tuple((k, now.ravel()[k]) for now, before in zip(state, self._last)
+                          if now is not None for k in [_changed(before, now)])
         self._last = state
         self._steps.append((delta, cell, np.asarray(plan), moves))
 

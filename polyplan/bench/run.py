@@ -9,9 +9,10 @@ from typing import Any
 
 import gridbridge
 import polyplan
+from gridbridge.bridge.registries import planner_class, warm_up
 from polyplan import datasets
 from polyplan.bench.suite import MapSpec, PlannerSpec, Suite, grid_options
-from polyplan.errors import InvalidOptionError, InvalidQueryError, PolyplanError
+from polyplan.errors import InvalidOptionError, InvalidQueryError
 from polyplan.maps import PolygonMap
 from polyplan.testing import assert_path_valid
 
@@ -20,9 +21,6 @@ __all__ = ["run_suite", "load_map", "COLUMNS"]
 #: The columns of every row, in the order of ``results.csv``.
 COLUMNS = ("map", "planner", "query", "repetition", "status", "length", "optimum", "ratio",
            "expansions", "build_s", "compile_s", "query_s", "note")
-
-_TINY = None
-
 
 def load_map(spec: MapSpec) -> PolygonMap:
     """The polygon map a suite entry names."""
@@ -38,31 +36,6 @@ def load_map(spec: MapSpec) -> PolygonMap:
         raise InvalidOptionError(f"map file {str(spec.value)!r}: give a .geojson, .json or "
                                  ".wkt file")
     return datasets.load(spec.value)
-
-
-def _planner_class(spec: PlannerSpec) -> type:
-    if spec.name in polyplan.PLANNERS:
-        return polyplan.PLANNERS[spec.name]
-    if spec.name in gridbridge.PLANNERS:
-        return gridbridge.PLANNERS[spec.name]
-    raise InvalidOptionError(f"planner {spec.name!r} is in neither registry; choose one of "
-                             f"{sorted(polyplan.PLANNERS)} or {sorted(gridbridge.PLANNERS)}")
-
-
-def _warm_up(cls: type) -> float:
-    """Seconds the first query of ``cls`` in this process takes on a tiny map (loading or
-    compiling its kernels): recorded apart, never in a query's time."""
-    global _TINY
-    if _TINY is None:
-        _TINY = (PolygonMap([(0, 0), (4, 0), (4, 4), (0, 4)], [[(1, 1), (3, 1), (3, 3), (1, 3)]]),
-                 gridbridge.OccupancyGrid([[False] * 4] * 4))
-    tiny = _TINY[1] if issubclass(cls, gridbridge.GridPlanner) else _TINY[0]
-    t0 = time.perf_counter()
-    try:
-        cls(tiny).query((0.5, 0.5), (3.5, 3.5))
-    except PolyplanError:
-        pass
-    return time.perf_counter() - t0
 
 
 def _build(spec: PlannerSpec, cls: type, pmap: PolygonMap) -> tuple[Any, PolygonMap, float]:
@@ -124,9 +97,8 @@ def run_suite(suite: Suite, *, only: Sequence[str] | None = None, queries: int |
         reference = polyplan.VisibilityGraph(pmap)
         optimum = [reference.query(s, t).length for s, t in pairs]
         for spec in specs:
-            cls = _planner_class(spec)
-            if cls not in compiled:
-                compiled[cls] = _warm_up(cls)
+            cls = planner_class(spec.name)
+            compiled.update(warm_up([cls]))
             planner, space, build_s = _build(spec, cls, pmap)
             if progress is not None:
                 progress(f"{mspec.label}: {spec.label}")

@@ -442,14 +442,19 @@ class NavMesh:
         ends = self.portal_ends()
         return 0.5 * (self.vertices[ends[:, 0]] + self.vertices[ends[:, 1]])
 
-    def cell_portals(self) -> list[np.ndarray]:
-        """The portals of each cell, as increasing row numbers of :attr:`portals`."""
+    @cached_property
+    def _portal_table(self) -> tuple[np.ndarray, np.ndarray]:
+        """The portals of every cell in one array, cell by cell and increasing within a
+        cell, and how many each cell has."""
         k = np.arange(len(self.portals), dtype=np.int64)
         owner = np.concatenate([self.portals[:, 0], self.portals[:, 2]])
         ids = np.concatenate([k, k])
-        order = np.lexsort((ids, owner))
-        counts = np.bincount(owner, minlength=self.n_cells)
-        return np.split(ids[order], np.cumsum(counts)[:-1]) if self.n_cells else []
+        return ids[np.lexsort((ids, owner))], np.bincount(owner, minlength=self.n_cells)
+
+    def cell_portals(self) -> list[np.ndarray]:
+        """The portals of each cell, as increasing row numbers of :attr:`portals`."""
+        ids, counts = self._portal_table
+        return np.split(ids, np.cumsum(counts)[:-1]) if self.n_cells else []
 
     def portal_pairs(self) -> np.ndarray:
         """Every two portals of one cell: int ndarray of shape (M, 3) of rows ``(cell, p, q)``
@@ -462,12 +467,7 @@ class NavMesh:
         >>> mesh.portal_pairs().tolist()
         [[1, 0, 1]]
         """
-        k = np.arange(len(self.portals), dtype=np.int64)
-        owner = np.concatenate([self.portals[:, 0], self.portals[:, 2]])
-        ids = np.concatenate([k, k])
-        order = np.lexsort((ids, owner))
-        owner, ids = owner[order], ids[order]
-        counts = np.bincount(owner, minlength=self.n_cells)
+        ids, counts = self._portal_table
         first = np.concatenate([[0], np.cumsum(counts)[:-1]])
         rows = [np.empty((0, 3), np.int64)]
         # Cells with the same number of portals at once: their portal lists are the rows of
