@@ -50,7 +50,6 @@ Run::
 from __future__ import annotations
 
 import argparse
-import os
 import statistics
 from pathlib import Path
 
@@ -58,6 +57,7 @@ import numpy as np
 
 import gridbridge
 from gridbridge import navigate
+from polyplan.bench.suite import benchmark_data
 
 MOVINGAI = {
     "random512-10-0": "random/random512-10-0.map",
@@ -66,13 +66,6 @@ MOVINGAI = {
     "AR0011SR": "bg512/AR0011SR.map",
     "Berlin_1_256": "street/Berlin_1_256.map",  # a 256x256 city map, for the 256 group
 }
-
-
-def bench_dir() -> Path:
-    env = os.environ.get("POLYPLAN_BENCHMARKS")
-    if env:
-        return Path(env)
-    return Path(__file__).resolve().parents[2] / "shared" / "benchmarks"
 
 
 def random_map(n: int, density: float, seed: int) -> gridbridge.OccupancyGrid:
@@ -188,7 +181,8 @@ def main(argv=None) -> int:
                                       not args.no_backward))
         results[f"random{n}"] = summarise(f"random{n}", rows)
         groups.setdefault(n, []).extend(rows)
-    root = bench_dir() / "movingai"
+    data = benchmark_data(Path(__file__).parent)
+    root = (data if data is not None else Path("shared/benchmarks")) / "movingai"
     if not args.no_movingai:
         if not root.is_dir():
             print(f"(Moving AI maps not found under {root}; skipped)")

@@ -106,6 +106,36 @@ class MovementRule:
         """The consistent heuristic of the rule: :data:`H_OCTILE` or :data:`H_MANHATTAN`."""
         return H_OCTILE if self.connectivity == 8 else H_MANHATTAN
 
+    def edges(self, blocked: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Every allowed step between free cells once, as flat cell ids ``(src, dst)``
+        (``row * cols + col``) and costs in cells: the grid's graph, for a sparse solver
+        such as ``scipy.sparse.csgraph`` (both directions of a step are allowed alike).
+
+        Examples
+        --------
+        >>> src, dst, cost = MovementRule().edges(np.zeros((2, 2), bool))
+        >>> sorted(zip(src.tolist(), dst.tolist()))
+        [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)]
+        """
+        free = ~np.asarray(blocked, dtype=bool)
+        rows, cols = free.shape
+        ids = np.arange(rows * cols, dtype=np.int64).reshape(rows, cols)
+        src, dst, cost = [], [], []
+        for dr, dc, w in self.steps():
+            if dr < 0 or (dr == 0 and dc < 0):
+                continue  # the reverse step covers this pair
+            r0, r1 = 0, rows - dr
+            c0, c1 = max(0, -dc), cols - max(0, dc)
+            ok = free[r0:r1, c0:c1] & free[r0 + dr:r1 + dr, c0 + dc:c1 + dc]
+            if dr and dc:
+                a, b = free[r0 + dr:r1 + dr, c0:c1], free[r0:r1, c0 + dc:c1 + dc]
+                ok &= (a | b) if self.corner_cutting else (a & b)
+            here = ids[r0:r1, c0:c1][ok]
+            src.append(here)
+            dst.append(here + dr * cols + dc)
+            cost.append(np.full(len(here), w))
+        return np.concatenate(src), np.concatenate(dst), np.concatenate(cost)
+
     def allows(self, blocked: np.ndarray, cell: tuple[int, int],
                other: tuple[int, int]) -> bool:
         """Whether the single step ``cell -> other`` (neighbours, ``cell`` free) is allowed."""

@@ -18,7 +18,6 @@ Examples
 from __future__ import annotations
 
 import argparse
-import inspect
 import json
 import math
 import os
@@ -50,13 +49,8 @@ DEMO_QUERIES: dict[str, tuple[tuple[float, float], tuple[float, float]]] = {
     "narrow_passage": ((1.0, 1.0), (19.0, 1.0)),  # through the 0.3-wide gap
 }
 
-#: What each map file ending is read as: polygon maps (GeoJSON, WKT), navigation meshes
-#: (Polyanya ``.mesh``, Wavefront ``.obj``) and grids (Moving AI ``.map``, ROS ``map.yaml``,
-#: images, which need ``--resolution``).
-_MAP_SUFFIXES = {".geojson": "geojson", ".json": "geojson", ".wkt": "wkt", ".mesh": "mesh",
-                 ".obj": "obj", ".map": "movingai", ".yaml": "ros", ".yml": "ros",
-                 ".png": "image", ".pgm": "image", ".bmp": "image", ".tif": "image",
-                 ".tiff": "image", ".jpg": "image", ".jpeg": "image"}
+#: The map formats in words, for the help (the readers live in gridbridge.bridge.worlds,
+#: imported only when a file is read, so that ``polyplan --help`` stays quick).
 _FORMATS = "a .geojson/.json/.wkt, .mesh/.obj, .map, map.yaml or image file"
 
 
@@ -141,16 +135,30 @@ def _build_parser() -> argparse.ArgumentParser:
     plan.add_argument("--plot", type=Path, metavar="FILE", help="write a PNG of the path")
     plan.add_argument("--json", action="store_true", help="print the result as JSON")
 
-    bench = sub.add_parser("bench", help="run a benchmark suite (a TOML file)",
-                           description="Run a benchmark suite: every planner on every map "
-                                       "and query; write results.csv, results.json and "
-                                       "summary.txt.")
-    bench.add_argument("suite", metavar="SUITE.toml")
-    bench.add_argument("--out", default="bench_out", metavar="DIR",
-                       help="folder for the results (default: bench_out)")
+    bench = sub.add_parser(
+        "bench", help="run a benchmark suite (a TOML file), or report a stored run",
+        description="Run a benchmark suite: every planner on every map and query; write "
+                    "results.csv, results.json, summary.txt and the plots. "
+                    "'polyplan bench report RESULTS.json [--against OLD.json]' redraws the "
+                    "summary and plots of a stored run and compares it with an earlier one.")
+    bench.add_argument("suite", metavar="SUITE.toml | report")
+    bench.add_argument("results", nargs="?", metavar="RESULTS.json",
+                       help="with 'report': the stored run (results.json or its folder)")
+    bench.add_argument("--against", metavar="OLD.json",
+                       help="with 'report': an earlier run to compare with (regression view)")
+    bench.add_argument("--markdown", action="store_true",
+                       help="with 'report': print the summary as a Markdown table")
+    bench.add_argument("--out", metavar="DIR",
+                       help="folder for the results (default: bench_out; with 'report': the "
+                            "folder of RESULTS.json)")
     bench.add_argument("--only", nargs="+", metavar="PLANNER", help="run only these planners")
     bench.add_argument("--queries", type=int, metavar="N", help="queries per map")
     bench.add_argument("--seed", type=int, metavar="S", help="seed of the queries")
+    bench.add_argument("--workers", type=int, metavar="N",
+                       help="run on a local Dask cluster of N processes (needs distributed)")
+    bench.add_argument("--scheduler", metavar="ADDRESS",
+                       help="run on an existing Dask cluster (tcp://host:port)")
+    bench.add_argument("--no-progress", action="store_true", help="no progress bar")
 
     sub.add_parser("maps", help="list the shipped maps",
                    description="List the maps shipped with polyplan.")
@@ -166,7 +174,7 @@ def _shipped_names() -> list[str]:
 
 def _looks_like_file(name: str) -> bool:
     path = Path(name)
-    return path.suffix.lower() in _MAP_SUFFIXES or path.name != name or path.is_file()
+    return bool(path.suffix) or path.name != name or path.is_file()
 
 
 def _check_resolution(resolution: float | None, why: str) -> float:
@@ -177,52 +185,24 @@ def _check_resolution(resolution: float | None, why: str) -> float:
     return resolution
 
 
-def _read_map_file(arg: str, resolution: float | None) -> Any:
-    """The map a file holds: a PolygonMap, a NavMesh or an OccupancyGrid."""
-    path = Path(arg)
-    kind = _MAP_SUFFIXES.get(path.suffix.lower())
-    if kind is None:
-        raise UsageError(f"cannot tell the format of map file {arg!r}; give {_FORMATS}")
-    # A Path (not a str) tells the readers that this is a file, never inline text.
-    if kind == "wkt":
-        return PolygonMap.from_wkt(path)
-    if kind == "geojson":
-        return PolygonMap.from_geojson(path)
-    if kind in ("mesh", "obj"):
-        from polyplan.meshes.navmesh import NavMesh
-
-        return NavMesh.from_polyanya(path) if kind == "mesh" else NavMesh.from_obj(path)
-    import gridbridge
-
-    if kind == "movingai":
-        return gridbridge.read_movingai(path)
-    if kind == "ros":
-        return gridbridge.read_ros(path)
-    return gridbridge.read_image(path, resolution=_check_resolution(
-        resolution, f"image map {arg!r}"))
-
-
 def _load_map(name: str, resolution: float | None = None) -> Any:
     """A shipped map by name, or a map file by path (PolygonMap, NavMesh or OccupancyGrid)."""
     if _looks_like_file(name):
-        return _read_map_file(name, resolution)
+        from gridbridge.bridge.worlds import SUFFIXES, read_world
+
+        if SUFFIXES.get(Path(name).suffix.lower()) == "image":
+            _check_resolution(resolution, f"image map {name!r}")
+        return read_world(name, resolution=resolution)
     shipped = _shipped_names()
     if name not in shipped:
         raise UsageError(f"unknown map {name!r}; choose one of {shipped} or give {_FORMATS}")
     return datasets.load(name)
 
 
-def _as_polygon_map(world: Any) -> tuple[PolygonMap, Any]:
-    """The polygon map of a loaded map, and its mesh when it is a mesh (else None)."""
-    if isinstance(world, PolygonMap):
-        return world, None
-    from polyplan.meshes.navmesh import NavMesh
+def _as_polygon_map(world: Any) -> PolygonMap:
+    from gridbridge.bridge.worlds import polygon_map_of
 
-    if isinstance(world, NavMesh):
-        return world.to_pmap(), world
-    import gridbridge
-
-    return gridbridge.vectorize(world), None
+    return polygon_map_of(world)[0]
 
 
 def _planner_class(name: str) -> type:
@@ -235,24 +215,15 @@ def _planner_class(name: str) -> type:
 
 
 def _setting(cls: type, world: Any, radius: float, resolution: float | None) -> tuple[Any, Any]:
-    """The map ``cls`` plans on (the world converted as needed, inflated by ``radius``),
-    and the builder of the planner on it."""
+    """The map ``cls`` plans on and the builder of the planner on it."""
     import gridbridge
+    from gridbridge.bridge.worlds import planner_setting
 
-    if issubclass(cls, gridbridge.GridPlanner):
-        if isinstance(world, gridbridge.OccupancyGrid):
-            grid = world.inflate(radius) if radius else world
-        else:
-            pmap, _ = _as_polygon_map(world)
-            grid = gridbridge.rasterize(pmap, _check_resolution(
-                resolution, f"grid planner {cls.name!r} on a polygon map"), robot_radius=radius)
-        return grid, cls
-    pmap, mesh = _as_polygon_map(world)
-    if radius:
-        pmap, mesh = pmap.inflate(radius), None
-    if mesh is not None and "mesh" in inspect.signature(cls).parameters:
-        return pmap, lambda m: cls(m, mesh=mesh)
-    return pmap, cls
+    if issubclass(cls, gridbridge.GridPlanner) and not isinstance(world,
+                                                                   gridbridge.OccupancyGrid):
+        _check_resolution(resolution, f"grid planner {cls.name!r} on a polygon map")
+    setting = planner_setting(cls, world, robot_radius=radius, resolution=resolution)
+    return setting.space, setting.build
 
 
 def _demo_query(pmap: PolygonMap, shipped: str | None,
@@ -415,7 +386,7 @@ def _scenario_ends(path: Path, index: int) -> tuple[tuple[float, float], tuple[f
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
-    pmap, _ = _as_polygon_map(_load_map(args.map_name, args.resolution))
+    pmap = _as_polygon_map(_load_map(args.map_name, args.resolution))
     # The CLI is the one module that joins the two packages: the rest of polyplan never
     # imports gridbridge (an import-linter contract).
     import gridbridge
@@ -505,7 +476,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     planner, res, build_ms, query_ms = _run(build, target, start, goal)
     if args.plot is not None:
         # The real obstacles, not the inflated ones, show the clearance the radius buys.
-        shown, _ = _as_polygon_map(world)
+        shown = _as_polygon_map(world)
         title = shown.name or Path(args.map_name).stem
         if args.radius:
             title += f", robot radius {args.radius:g}"
@@ -552,17 +523,58 @@ def _cmd_maps(args: argparse.Namespace) -> int:
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
-    from polyplan.bench import load_suite, run_suite, summary, write_results
-    from polyplan.bench.results import provenance
+    from polyplan.bench import (
+        load_suite,
+        markdown,
+        provenance,
+        read_results,
+        regression,
+        run_suite,
+        summary,
+        write_results,
+    )
+    from polyplan.bench.plots import write_plots
 
+    if args.suite == "report":
+        if args.results is None:
+            raise UsageError("bench report needs RESULTS.json (a run's results.json or its "
+                             "folder)")
+        meta, rows = read_results(args.results)
+        table = markdown if args.markdown else summary
+        print(table(rows, meta.get("baseline", "")))
+        out = Path(args.out) if args.out else Path(args.results)
+        out = out if out.is_dir() or not out.suffix else out.parent
+        out.mkdir(parents=True, exist_ok=True)
+        write_plots(rows, out)
+        if args.against:
+            _, old = read_results(args.against)
+            table = regression(rows, old)
+            (out / "regression.txt").write_text(table + "\n")
+            print()
+            print(table)
+        print(f"plots: {out}")
+        return 0
+    if args.results is not None:
+        raise UsageError(f"unexpected argument {args.results!r} after the suite (did you mean "
+                         "'polyplan bench report RESULTS.json'?)")
+    for name in ("queries", "workers"):
+        value = getattr(args, name)
+        if value is not None and value < 1:
+            raise UsageError(f"--{name} must be at least 1, got {value}")
     suite = load_suite(Path(args.suite))
     seed = suite.seed if args.seed is None else args.seed
     rows = run_suite(suite, only=args.only, queries=args.queries, seed=seed,
-                     progress=lambda what: print(f"{PROG} bench: {what}", file=sys.stderr))
-    out = write_results(rows, provenance(suite, seed), args.out)
-    print(summary(rows))
+                     progress=not args.no_progress, workers=args.workers,
+                     scheduler=args.scheduler)
+    where = "serial" if args.workers is None and args.scheduler is None else \
+        (args.scheduler or f"local dask cluster, {args.workers} workers")
+    out = write_results(rows, provenance(suite, seed, executor=where),
+                        args.out or "bench_out")
+    print(summary(rows, suite.baseline))
     print(f"results: {out / 'results.csv'}")
-    return 0 if all(r["status"] in ("solved", "no_path") for r in rows) else 1
+    # A wrong answer fails the run; a query a planner refuses (a start in a blocked raster
+    # cell) or a timeout is a result, reported in the table.
+    return 1 if any(r["status"] in ("invalid_path", "build_error") for r in rows) else 0
 
 
 _COMMANDS = {"demo": _cmd_demo, "plan": _cmd_plan, "bench": _cmd_bench, "maps": _cmd_maps}

@@ -19,7 +19,7 @@ A pass relaxes only the cells whose inputs changed since they were last relaxed 
 direction (see :func:`_sweeps`); the others would keep their values, so the field after
 each pass is the one a scan of every cell gives, at the cost of the cells that move. On the
 512x512 Moving AI maps that makes the full field about as fast as
-``scipy.sparse.csgraph.dijkstra`` on the same graph (``benchmarks/grid_peers.py``).
+``scipy.sparse.csgraph.dijkstra`` on the same graph (``benchmarks/suites/grid_peers.toml``).
 
 A path follows steepest descent: from each cell the step that minimises
 ``step cost + field``. At the fixed point that minimum equals the cell's own value, so every

@@ -1,4 +1,10 @@
-"""Writing a run: ``results.csv``, ``results.json`` (rows and provenance) and a summary."""
+"""A run's files: ``results.csv``, ``results.json`` (rows and provenance), ``summary.txt``
+and the plots.
+
+The JSON file is the stored run: :func:`read_results` loads it back, and ``polyplan bench
+report RESULTS.json [--against OLD.json]`` regenerates the summary and the plots
+(:mod:`polyplan.bench.plots`) from it, and compares it with an earlier run.
+"""
 
 from __future__ import annotations
 
@@ -7,7 +13,6 @@ import json
 import math
 import os
 import platform
-import statistics
 import sys
 import time
 from collections.abc import Sequence
@@ -15,15 +20,31 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-from polyplan.bench.run import COLUMNS
+from polyplan.bench.plots import write_plots
+from polyplan.bench.tables import summary
+from polyplan.bench.tasks import COLUMNS
+from polyplan.errors import InvalidMapError
 
-__all__ = ["write_results", "summary", "provenance"]
+__all__ = ["write_results", "read_results", "provenance"]
 
-_PACKAGES = ("polyplan", "numpy", "scipy", "shapely", "networkx", "numba", "matplotlib")
+_PACKAGES = ("polyplan", "numpy", "scipy", "shapely", "networkx", "numba", "matplotlib",
+             "trimesh", "tqdm", "dask", "distributed", "extremitypathfinder", "pyvisgraph",
+             "w9-pathfinding", "pathfinding", "ompl")
 
 
-def provenance(suite: Any, seed: int) -> dict[str, Any]:
-    """Versions, Python, CPU, seed, suite hash and date of a run."""
+def _cpu_model() -> str:
+    try:
+        with open("/proc/cpuinfo") as fh:
+            for line in fh:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def provenance(suite: Any, seed: int, **extra: Any) -> dict[str, Any]:
+    """Versions, Python, CPU, seed, suite hash and date of a run (``extra`` added)."""
     versions = {}
     for name in _PACKAGES:
         try:
@@ -31,41 +52,22 @@ def provenance(suite: Any, seed: int) -> dict[str, Any]:
         except metadata.PackageNotFoundError:
             versions[name] = None
     return {"suite": suite.name, "suite_file": suite.source, "suite_sha256": suite.digest,
-            "seed": seed, "python": sys.version.split()[0], "platform": platform.platform(),
-            "cpu": platform.processor() or platform.machine(), "cpus": os.cpu_count(),
-            "versions": versions, "date": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
+            "seed": seed, "baseline": suite.baseline, "python": sys.version.split()[0],
+            "platform": platform.platform(), "cpu": _cpu_model(), "cpus": os.cpu_count(),
+            "versions": versions, "date": time.strftime("%Y-%m-%dT%H:%M:%S%z"), **extra}
 
 
-def _quantile(xs: Sequence[float], q: float) -> float:
-    xs = sorted(xs)
-    return xs[min(len(xs) - 1, int(math.ceil(q * len(xs))) - 1)] if xs else math.nan
+def _plain(v: Any) -> Any:
+    # JSON has no infinity or nan: they are stored as strings and read back as floats.
+    if isinstance(v, float) and not math.isfinite(v):
+        return str(v)
+    return v
 
 
-def summary(rows: Sequence[dict[str, Any]]) -> str:
-    """Per map and planner: success rate, median and p95 query ms, median length ratio,
-    build s, and the median time over the first planner's on that map."""
-    groups: dict[tuple[str, str], list[dict[str, Any]]] = {}
-    for r in rows:
-        groups.setdefault((r["map"], r["planner"]), []).append(r)
-    base: dict[str, float] = {}
-    lines = [f"{'map':<24} {'planner':<20} {'solved':>7} {'median ms':>10} {'p95 ms':>8} "
-             f"{'ratio':>7} {'build s':>8} {'x first':>8}"]
-    lines.append("-" * len(lines[0]))
-    for (m, p), rs in groups.items():
-        ok = [r for r in rs if r["status"] == "solved"]
-        times = [1e3 * r["query_s"] for r in rs]
-        med = statistics.median(times)
-        base.setdefault(m, med)
-        ratio = statistics.median(r["ratio"] for r in ok) if ok else math.inf
-        lines.append(f"{m:<24} {p:<20} {len(ok):>3}/{len(rs):<3} {med:>10.3f} "
-                     f"{_quantile(times, 0.95):>8.3f} {ratio:>7.4f} {rs[0]['build_s']:>8.3f} "
-                     f"{med / base[m]:>8.2f}")
-    return "\n".join(lines)
-
-
-def write_results(rows: Sequence[dict[str, Any]], meta: dict[str, Any], out: str | Path) -> Path:
-    """Write ``results.csv``, ``results.json`` and ``summary.txt`` into ``out`` (made if
-    needed); returns the folder."""
+def write_results(rows: Sequence[dict[str, Any]], meta: dict[str, Any], out: str | Path, *,
+                  plots: bool = True) -> Path:
+    """Write ``results.csv``, ``results.json``, ``summary.txt`` and (with ``plots``) the PNG
+    plots into ``out`` (made if needed); returns the folder."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     with open(out / "results.csv", "w", newline="") as fh:
@@ -73,10 +75,37 @@ def write_results(rows: Sequence[dict[str, Any]], meta: dict[str, Any], out: str
         w.writeheader()
         for r in rows:
             w.writerow(r)
-    # JSON has no infinity: an unsolved row's length and ratio are null.
-    clean = [{k: None if isinstance(v, float) and not math.isfinite(v) else v
-              for k, v in r.items()} for r in rows]
     with open(out / "results.json", "w") as fh:
-        json.dump({"meta": meta, "rows": clean}, fh, indent=1)
-    (out / "summary.txt").write_text(summary(rows) + "\n")
+        json.dump({"meta": meta, "rows": [{k: _plain(v) for k, v in r.items()} for r in rows]},
+                  fh, indent=1)
+    (out / "summary.txt").write_text(summary(rows, meta.get("baseline", "")) + "\n")
+    if plots:
+        write_plots(rows, out)
     return out
+
+
+def read_results(path: str | Path) -> tuple[dict[str, Any], list[dict[str, Any]]]:
+    """``(meta, rows)`` of a stored run (a ``results.json``, or the folder holding one).
+
+    Raises
+    ------
+    InvalidMapError
+        For a file that cannot be read or is not a run's JSON (naming it).
+    """
+    path = Path(path)
+    if path.is_dir():
+        path = path / "results.json"
+    try:
+        data = json.loads(path.read_text())
+        meta, raw = data["meta"], data["rows"]
+    except OSError as exc:
+        raise InvalidMapError(f"cannot read results {str(path)!r}: {exc.strerror or exc}") \
+            from None
+    except (ValueError, KeyError, TypeError):
+        raise InvalidMapError(f"{str(path)!r} is not a results.json written by polyplan bench "
+                              "(it needs 'meta' and 'rows')") from None
+    special = {"nan": math.nan, "inf": math.inf, "-inf": -math.inf}
+    rows = [{k: special.get(v, v) if isinstance(v, str) else (math.inf if v is None and k in
+                                                              ("length", "ratio") else v)
+             for k, v in r.items()} for r in raw]
+    return meta, rows

@@ -25,9 +25,11 @@ from pathlib import Path
 
 import pytest
 
+from polyplan.bench.suite import benchmark_data
+
 #: The benchmark folder (holding ``movingai/``).
-BENCH = Path(os.environ["POLYPLAN_BENCHMARKS"]) if os.environ.get("POLYPLAN_BENCHMARKS") \
-    else Path(__file__).resolve().parents[2].parent / "shared" / "benchmarks"
+BENCH = benchmark_data(Path(__file__).resolve().parent) or \
+    Path(__file__).resolve().parents[2].parent / "shared" / "benchmarks"
 
 #: The Polyanya meshes (and their scenarios) of the benchmark folder.
 MESHES = BENCH / "meshes" / "polyanya_v2"
