@@ -808,45 +808,59 @@ class PolygonMap:
                 best = (float(gaps[k]), f"obstacle {k}")
         return best
 
-    def inflate(self, radius: float) -> PolygonMap:
+    def inflate(self, radius: float, *, chord_tolerance: float | None = None) -> PolygonMap:
         """The configuration space of a disk robot of the given radius.
 
-        Obstacles grow by ``radius`` and the boundary shrinks by it. The circular arcs are
-        approximated by polygons that *circumscribe* the true arcs, so every path in the
-        result keeps at least ``radius`` from the original obstacles. Narrow passages close;
-        the result may have several free components. A radius no larger than the map's
-        ``tolerance`` returns the map itself.
+        Obstacles grow by ``radius`` and the boundary shrinks by it. Straight walls move by
+        exactly the radius; the circular arcs round the corners that point into free space
+        are approximated by polygons that *circumscribe* the true arcs and stay within
+        ``chord_tolerance`` of them, so every path in the result keeps at least ``radius``
+        from the original obstacles and gives up at most ``chord_tolerance`` of free space
+        round a corner. The number of vertices per corner grows with
+        ``sqrt(radius / chord_tolerance)``. Narrow passages close; the result may have
+        several free components. A radius no larger than the map's ``tolerance`` returns
+        the map itself.
 
         Parameters
         ----------
         radius : float
             Robot radius in map units, >= 0.
+        chord_tolerance : float, optional
+            How far the approximated arcs may lie outside the true ones, in map units;
+            default ``1e-4`` of the map's extent.
 
         Raises
         ------
         InvalidOptionError
-            For a negative or non-finite radius, or one that leaves no free space.
+            For a negative or non-finite radius or tolerance, or a radius that leaves no
+            free space.
 
         Examples
         --------
         >>> import polyplan
         >>> pmap = polyplan.PolygonMap([(0, 0), (10, 0), (10, 10), (0, 10)])
         >>> round(pmap.inflate(1.0).free_space.area, 2)
-        63.99
+        64.0
+        >>> office = polyplan.datasets.load("office")
+        >>> len(office.vertices), len(office.inflate(0.05).vertices) <= 600
+        (200, True)
         """
         radius = check_number("radius", radius, minimum=0)
+        xmin, ymin, xmax, ymax = self.bounds
+        tol = 1e-4 * max(xmax - xmin, ymax - ymin) if chord_tolerance is None else \
+            check_number("chord_tolerance", chord_tolerance, above=0)
         if radius <= self.tolerance:
             # The predicates cannot tell obstacles grown by less than their tolerance from
             # the map itself (and GEOS returns nothing for a subnormal radius).
             return self
-        # Buffer vertices lie on the arc and its chords cut inside it. Growing the radius by
-        # 1/cos(half the largest chord angle) puts the chords outside the true arc. GEOS fits
-        # a whole number of chords to each arc, so a chord can exceed the nominal angle
-        # pi/(2 quad_segs) a little; the 1.1 covers that. With 32 chords per quarter circle the
-        # straight walls move by only 0.04 % of the radius more than they should.
-        quad_segs = 32
-        r = float(radius) / math.cos(1.1 * math.pi / (4 * quad_segs))
-        free = shapely.buffer(self._free, -r, quad_segs=quad_segs, join_style="round")
+        # GEOS offsets straight walls exactly but puts its arc vertices on the arc, so its
+        # chords cut inside it. Each arc is centred on a corner that points into free space;
+        # removing, round every such corner, the fan of polylines that circumscribe its arc
+        # (tangent to the circle of the radius, starting and ending on the two walls'
+        # offsets) puts the arcs outside the true ones and leaves the walls straight.
+        free = shapely.buffer(self._free, -radius, quad_segs=1, join_style="round")
+        if not free.is_empty and self.convex.any():
+            free = shapely.difference(free, shapely.union_all(self._arc_fans(radius, tol)))
         if free.is_empty:
             raise InvalidOptionError(
                 f"radius {radius:g} leaves no free space in map {self.name or '(unnamed)'}; "
@@ -857,6 +871,37 @@ class PolygonMap:
         # in an obstacle it is outside of.
         object.__setattr__(out, "_inflated_from", (self, float(radius)))
         return out
+
+    def _arc_fans(self, radius: float, tol: float) -> np.ndarray:
+        """Per corner pointing into free space, the polygon from the corner over the
+        polyline that circumscribes its offset arc in ``k`` tangent pieces, ``k`` the
+        fewest whose corners stand within ``tol`` of the arc (they stand
+        ``r (1 / cos(phi / 2k) - 1)`` off it, for an arc of angle ``phi``)."""
+        keep = self.convex
+        v = self.vertices[keep]
+        d1 = v - self.vertices[self.vertex_prev][keep]
+        d2 = self.vertices[self.vertex_next][keep] - v
+        # Free space is on the left: the walls' offsets lie along the left normals.
+        a = np.arctan2(d1[:, 0], -d1[:, 1])
+        turn = np.arctan2(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0],
+                          (d1 * d2).sum(axis=1))  # negative: these corners turn right
+        step = 2.0 * math.acos(radius / (radius + tol))
+        k = np.maximum(1, np.ceil(np.abs(turn) / step)).astype(np.int64)
+        fans = []
+        for pieces in np.unique(k):
+            sel = k == pieces
+            i = np.arange(pieces + 1)
+            theta = a[sel, None] + turn[sel, None] * (i / pieces)  # tangent directions
+            mid = 0.5 * (theta[:, 1:] + theta[:, :-1])
+            far = radius / np.cos(0.5 * np.abs(turn[sel, None]) / pieces)
+            ring = np.concatenate([
+                np.zeros((sel.sum(), 1, 2)),
+                radius * np.stack([np.cos(theta[:, :1]), np.sin(theta[:, :1])], axis=-1),
+                far[:, :, None] * np.stack([np.cos(mid), np.sin(mid)], axis=-1),
+                radius * np.stack([np.cos(theta[:, -1:]), np.sin(theta[:, -1:])], axis=-1),
+                np.zeros((sel.sum(), 1, 2))], axis=1)
+            fans.append(shapely.polygons(v[sel, None, :] + ring))
+        return np.concatenate(fans)
 
 
 def _ring_arrays(free: MultiPolygon) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

@@ -593,6 +593,38 @@ def test_inflate_keeps_its_whole_boundary_at_the_radius(name, radius):
     assert d.min() >= radius * (1 - 1e-9), f"{d.min()} < {radius}"
 
 
+@pytest.mark.parametrize(("name", "radius", "tol"), [("office", 0.05, None), ("office", 0.4, 1e-4),
+                                                     ("random_12_2", 0.5, 1e-3),
+                                                     ("cluttered", 1.0, None)])
+def test_inflate_arcs_stay_within_the_chord_tolerance(name, radius, tol):
+    pmap = polyplan.datasets.load(name) if name in polyplan.datasets.names() else get_map(name)
+    grown = pmap.inflate(radius, chord_tolerance=tol)
+    xmin, ymin, xmax, ymax = pmap.bounds
+    tol = 1e-4 * max(xmax - xmin, ymax - ymin) if tol is None else tol
+    pts = shapely.get_coordinates(shapely.segmentize(grown.free_space.boundary, radius / 50))
+    d = shapely.distance(_blocked(pmap), shapely.points(pts))
+    # Never nearer than the radius (clearance is never overstated), and never farther than
+    # the radius and the tolerance (where the grown boundary meets an obstacle's own
+    # boundary, as a pocket closes, the distance is the radius too).
+    assert d.min() >= radius * (1 - 1e-9)
+    assert d.max() <= radius + tol * (1 + 1e-6)
+
+
+def test_inflate_vertices_grow_with_the_root_of_radius_over_tolerance():
+    office = polyplan.datasets.load("office")
+    assert len(office.vertices) == 200
+    assert len(office.inflate(0.05).vertices) <= 600
+    coarse = len(office.inflate(0.2, chord_tolerance=1e-2).vertices)
+    fine = len(office.inflate(0.2, chord_tolerance=1e-4).vertices)
+    assert coarse < fine <= 12 * coarse
+
+
+@pytest.mark.parametrize("tol", [0, -1e-3, math.nan, math.inf, "1"])
+def test_inflate_rejects_bad_chord_tolerance(tol):
+    with pytest.raises(InvalidOptionError, match="chord_tolerance"):
+        get_map("one_hole").inflate(0.5, chord_tolerance=tol)
+
+
 def test_inflate_closes_narrow_passages():
     # two rooms joined by a corridor 1 wide
     pmap = PolygonMap(SQUARE, [_box(4, 0, 6, 4.5), _box(4, 5.5, 6, 10)])

@@ -380,8 +380,9 @@ def dense_tangents(cp: ClearancePlanner):
 
 def _inflated(k: int, seed: int, r: float) -> PolygonMap:
     # Inflation turns every corner into a fan of corners with narrow free ranges: the case
-    # the angular prefilter prunes hardest.
-    return polyplan.random_world(k, seed=seed).inflate(r)
+    # the angular prefilter prunes hardest. A tight chord tolerance makes the fans dense
+    # (about 32 corners per quarter circle).
+    return polyplan.random_world(k, seed=seed).inflate(r, chord_tolerance=3e-4 * r)
 
 
 @pytest.mark.parametrize(("make", "fractions"), [
