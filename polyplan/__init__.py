@@ -46,7 +46,7 @@ from polyplan.roadmaps import (
     goal_field,
     shortest_path_map,
 )
-from polyplan.meshes import CellDecomposition, Funnel, NavMesh, Polyanya
+from polyplan.meshes import CellDecomposition, Funnel, MeshRefinement, NavMesh, Polyanya
 # isort: on
 
 # A notebook draws a map that is the last expression of a cell. The drawing lives above the
@@ -67,6 +67,7 @@ __all__ = [
     "InvalidMapError",
     "InvalidOptionError",
     "InvalidQueryError",
+    "MeshRefinement",
     "MinimalConstruct",
     "NavMesh",
     "NoPathError",

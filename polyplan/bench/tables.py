@@ -23,7 +23,8 @@ def _correct(r: dict[str, Any]) -> bool:
 
 class Group(dict):
     """The numbers of one (map, planner): ``queries``, ``correct``, ``median_ms``,
-    ``p95_ms``, ``median_ratio``, ``max_ratio``, ``median_length``, ``median_expansions``,
+    ``p95_ms``, ``median_ratio``, ``mean_ratio``, ``max_ratio``, ``median_length``,
+    ``median_expansions``,
     ``clearance`` (the smallest over its paths) and ``mean_clearance`` (median of the
     paths' means) when measured, ``build_s``, ``build_mb``, ``compile_s``, ``size``,
     ``times_ms`` (every query's), ``skipped`` (the reason, when the planner did not run)."""
@@ -60,6 +61,7 @@ def groups(rows: Sequence[dict[str, Any]]) -> dict[tuple[str, str], Group]:
             median_ms=statistics.median(times) if times else math.nan,
             p95_ms=_quantile(times, 0.95), times_ms=times,
             median_ratio=statistics.median(ratios) if ratios else math.nan,
+            mean_ratio=statistics.fmean(ratios) if ratios else math.nan,
             max_ratio=max(ratios) if ratios else math.nan,
             build_s=ran[0]["build_s"], build_mb=ran[0]["build_mb"],
             compile_s=ran[0]["compile_s"], size=ran[0]["map_size"],
@@ -116,7 +118,8 @@ def markdown(rows: Sequence[dict[str, Any]], baseline: str = "") -> str:
     g = groups(rows)
     ratios = time_ratios(rows, baseline)
     clear = any(math.isfinite(v.get("clearance", math.nan)) for v in g.values())
-    head = ["map", "planner", "correct", "median length", "length / reference, median (worst)",
+    head = ["map", "planner", "correct", "median length",
+            "length / reference: median, mean (worst)",
             "median query ms", "build s", f"time x {baseline or 'first'}"]
     if clear:
         head[5:5] = ["min clearance", "mean clearance"]
@@ -126,7 +129,8 @@ def markdown(rows: Sequence[dict[str, Any]], baseline: str = "") -> str:
             lines.append(f"| {m} | {p} | {v['skipped']} |" + " |" * (len(head) - 3))
             continue
         cells = [m, p, f"{v['correct']}/{v['queries']}", f"{v['median_length']:.3f}",
-                 f"{v['median_ratio']:.4f} ({v['max_ratio']:.4f})", f"{v['median_ms']:.3f}",
+                 f"{v['median_ratio']:.4f}, {v['mean_ratio']:.4f} ({v['max_ratio']:.4f})",
+                 f"{v['median_ms']:.3f}",
                  f"{v['build_s']:.3f}",
                  f"{ratios.get((m, p), math.nan):.2f}"]
         if clear:

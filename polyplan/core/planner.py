@@ -93,6 +93,10 @@ class PlannerBase:
     optimal: ClassVar[bool] = False
     any_angle: ClassVar[bool] = False
     incremental: ClassVar[bool] = False
+    #: Whether ``query(t, s)`` gives the length of ``query(s, t)``: true of every optimal
+    #: planner and of the approximate ones that search both ways alike; false of one that
+    #: works from precomputed distances to the goal.
+    symmetric: ClassVar[bool] = True
     build_stats: BuildStats
 
     def query(self, start: Any, goal: Any, *, max_expansions: int | None = None) -> PlanResult:

@@ -13,14 +13,18 @@
   locate (and so check) a query's ends;
 * :class:`CellDecomposition`: the textbook roadmap of cell centroids and portal midpoints;
 * :class:`Funnel`: A* to a channel of cells, then the funnel algorithm;
-* :class:`Polyanya`: optimal any-angle search on the mesh.
+* :class:`Polyanya`: optimal any-angle search on the mesh;
+* :class:`MeshRefinement`: the lectures' fast approximation: the best corner of the start's
+  cell by a goal's precomputed distances, refined by ray shooting (it reads a
+  :class:`~polyplan.GoalField`, so this subpackage sits above the roadmaps).
 """
 
 from __future__ import annotations
 
 from polyplan.meshes.cell_decomposition import CellDecomposition
 from polyplan.meshes.funnel import Funnel
+from polyplan.meshes.mesh_refinement import MeshRefinement
 from polyplan.meshes.navmesh import NavMesh
 from polyplan.meshes.polyanya import Polyanya
 
-__all__ = ["CellDecomposition", "Funnel", "NavMesh", "Polyanya"]
+__all__ = ["CellDecomposition", "Funnel", "MeshRefinement", "NavMesh", "Polyanya"]

@@ -107,7 +107,8 @@ def test_queries_are_valid_and_as_short_as_the_oracle(planner_name, map_name):
         assert res.length == pytest.approx(polyplan.path_length(res.path), rel=1e-12)
         back = planner.query(t, s)
         assert_path_valid(pmap, back, t, s)
-        assert_same_length(res, back, RTOL)
+        if type(planner).symmetric:
+            assert_same_length(res, back, RTOL)
         best = oracle_length(pmap, s, t)
         assert math.isfinite(best)
         if optimal:
