@@ -385,13 +385,33 @@ def _scenario_ends(path: Path, index: int) -> tuple[tuple[float, float], tuple[f
     return scens[index].start_point, scens[index].goal_point
 
 
+def _warm_up(classes: Sequence[type]) -> None:
+    """Warm the planners' kernels up before anything is timed, saying so when it is slow:
+    numba compiles them on the first run after an install (a minute or so) and loads them
+    from its cache afterwards (seconds)."""
+    import threading
+
+    from gridbridge.bridge.registries import warm_up
+
+    t0 = time.perf_counter()
+    notice = threading.Timer(1.0, lambda: print(
+        f"{PROG}: compiling kernels (first run only) ...", file=sys.stderr, flush=True))
+    notice.daemon = True
+    notice.start()
+    try:
+        warm_up(classes)
+    finally:
+        notice.cancel()
+    if time.perf_counter() - t0 > 1.0:
+        print(f"{PROG}: kernels ready after {time.perf_counter() - t0:.0f} s", file=sys.stderr)
+
+
 def _cmd_demo(args: argparse.Namespace) -> int:
     pmap = _as_polygon_map(_load_map(args.map_name, args.resolution))
     # The CLI is the one module that joins the two packages: the rest of polyplan never
     # imports gridbridge (an import-linter contract).
     import gridbridge
     from gridbridge.bridge.compare import demo_grid, demo_rows
-    from gridbridge.bridge.registries import warm_up
 
     raster = demo_grid(pmap)
     start, goal = _demo_query(pmap, None if _looks_like_file(args.map_name) else args.map_name,
@@ -408,7 +428,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 
     print(f"map {pmap.name or label}: {len(pmap.obstacles)} obstacles, "
           f"{len(pmap.vertices)} vertices; start {_fmt_point(start)} -> goal {_fmt_point(goal)}")
-    warm_up(PLANNERS.values())
+    _warm_up([*PLANNERS.values(), *gridbridge.PLANNERS.values()])
     rows, roadmap, failed = [], None, False
     panels: dict[str, tuple[list[PlanResult], list[str]]] = {}
 
@@ -468,11 +488,9 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         ends = (args.start, args.goal)
     world = _load_map(args.map_name, args.resolution)
     target, build = _setting(cls, world, args.radius, args.resolution)
-    from gridbridge.bridge.registries import warm_up
-
     # Checked before the build, so a mistyped point costs nothing.
     start, goal = (_checked_point(target, p, role) for p, role in zip(ends, ("start", "goal")))
-    warm_up([cls])
+    _warm_up([cls])
     planner, res, build_ms, query_ms = _run(build, target, start, goal)
     if args.plot is not None:
         # The real obstacles, not the inflated ones, show the clearance the radius buys.
@@ -563,6 +581,9 @@ def _cmd_bench(args: argparse.Namespace) -> int:
             raise UsageError(f"--{name} must be at least 1, got {value}")
     suite = load_suite(Path(args.suite))
     seed = suite.seed if args.seed is None else args.seed
+    from gridbridge.bridge.registries import planner_class
+
+    _warm_up([planner_class(p.name) for p in suite.planners if not p.peer])
     rows = run_suite(suite, only=args.only, queries=args.queries, seed=seed,
                      progress=not args.no_progress, workers=args.workers,
                      scheduler=args.scheduler)

@@ -209,6 +209,10 @@ class Navigation:
     frames : FrameLog
         Per planning step, when ``record=True`` (else empty): a sequence of
         :class:`Frame`, stored as the changes between steps.
+    compile_s : float
+        Seconds this call spent warming the planner's kernels up (compiling them, or
+        loading them from numba's cache) before the first timed step; 0 once they are
+        warm in this process. Never part of ``replan_times``.
     """
 
     status: Status
@@ -222,6 +226,7 @@ class Navigation:
     sensed: np.ndarray
     known: OccupancyGrid
     frames: FrameLog = field(default_factory=FrameLog)
+    compile_s: float = 0.0
 
     @property
     def reached(self) -> bool:
@@ -282,6 +287,27 @@ def _check_changes(changes: Iterable[Any] | None, shape: tuple[int, int]
         state = None if ch.blocked is None else bool(ch.blocked)
         out.setdefault(step, []).append((cells, state))
     return out
+
+
+#: (planner, rule, look-ahead) whose kernels are warm in this process.
+_WARM: set[tuple[str, int, bool, int]] = set()
+
+
+def _warm_up(planner: str, rule: MovementRule, lookahead: int) -> float:
+    """Plan, sense a change and replan once on a tiny grid, so that no timed step of a run
+    compiles a kernel (numba compiles per process, on first call); returns the seconds it
+    took, 0 when already warm."""
+    key = (planner, rule.connectivity, rule.corner_cutting, lookahead)
+    if key in _WARM:
+        return 0.0
+    t0 = time.perf_counter()
+    tiny = OccupancyGrid(np.zeros((4, 4), bool))
+    agent = AGENTS[planner](tiny, (3.5, 3.5), rule, lookahead=lookahead)
+    agent.plan((0, 0))
+    agent.update(np.array([[1, 1]], np.int64), np.array([True]))
+    agent.plan((0, 0))
+    _WARM.add(key)
+    return time.perf_counter() - t0
 
 
 def navigate(true_grid: OccupancyGrid, start: Any, goal: Any, *,
@@ -379,6 +405,7 @@ def navigate(true_grid: OccupancyGrid, start: Any, goal: Any, *,
     _, g_cell = true_grid.check_point(goal, "goal")
     known_grid.check_point(start, "start")
     known_grid.check_point(goal, "goal")
+    compile_s = _warm_up(planner, rule, lookahead)
     agent = AGENTS[planner](known_grid, goal, rule, lookahead=lookahead)
     offsets = _sensor_offsets(sensor_radius, res)
     block3 = _sensor_offsets(1.5, 1.0)
@@ -448,4 +475,5 @@ def navigate(true_grid: OccupancyGrid, start: Any, goal: Any, *,
     return Navigation(status, planner, cell_arr, true_grid.cell_to_world(cell_arr),
                       np.array(expanded, np.int64), np.array(updated, np.int64),
                       np.array(times, float), np.array(replanned, bool),
-                      np.array(sensed, np.int64), true_grid.with_blocked(kb), frames)
+                      np.array(sensed, np.int64), true_grid.with_blocked(kb), frames,
+                      compile_s)

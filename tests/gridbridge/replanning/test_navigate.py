@@ -364,3 +364,20 @@ def test_animate_takes_figsize_and_dpi(tmp_path):
     for bad in ({"figsize": (2,)}, {"figsize": (0, 1)}, {"dpi": -1}, {"figsize": "big"}):
         with pytest.raises(InvalidOptionError, match="figsize|dpi"):
             animate(nav, path=tmp_path / "x.strip", **bad)
+
+
+@pytest.mark.parametrize("planner", ["dstar_lite", "astar", "backward_astar", "rtaa"])
+def test_kernels_are_warmed_up_before_the_first_timed_step(planner, monkeypatch):
+    import importlib
+
+    monkeypatch.setattr(importlib.import_module("gridbridge.replanning.navigate"), "_WARM",
+                        set())
+    world = np.zeros((6, 6), bool)
+    world[1:5, 3] = True
+    grid = OccupancyGrid(world)
+    first = navigate(grid, (0.5, 0.5), (5.5, 0.5), planner=planner)
+    again = navigate(grid, (0.5, 0.5), (5.5, 0.5), planner=planner)
+    # The warm-up ran once, before the first run's timed steps, and is reported apart.
+    assert first.compile_s > 0 and again.compile_s == 0.0
+    assert first.reached and again.reached
+    np.testing.assert_array_equal(first.cells, again.cells)
