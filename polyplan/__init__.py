@@ -38,6 +38,7 @@ from polyplan.plotting import map_png, mesh_png, plot
 # Registration order is the order of PLANNERS (and of the demo's table): the roadmap
 # planners, the visibility graph first, then the mesh planners.
 from polyplan.roadmaps import (
+    PRM,
     ClearancePlanner,
     GoalField,
     MinimalConstruct,
@@ -59,6 +60,7 @@ __version__ = "0.1.0"
 __all__ = [
     "EPS",
     "PLANNERS",
+    "PRM",
     "BuildStats",
     "CellDecomposition",
     "ClearancePlanner",

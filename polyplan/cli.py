@@ -388,13 +388,13 @@ def _scenario_ends(path: Path, index: int) -> tuple[tuple[float, float], tuple[f
 def _warm_up(classes: Sequence[type]) -> None:
     """Warm the planners' kernels up before anything is timed, saying so when it is slow:
     numba compiles them on the first run after an install (a minute or so) and loads them
-    from its cache afterwards (seconds)."""
+    from its cache afterwards (a second or two, said nothing of)."""
     import threading
 
     from gridbridge.bridge.registries import warm_up
 
     t0 = time.perf_counter()
-    notice = threading.Timer(1.0, lambda: print(
+    notice = threading.Timer(5.0, lambda: print(
         f"{PROG}: compiling kernels (first run only) ...", file=sys.stderr, flush=True))
     notice.daemon = True
     notice.start()
@@ -402,8 +402,15 @@ def _warm_up(classes: Sequence[type]) -> None:
         warm_up(classes)
     finally:
         notice.cancel()
-    if time.perf_counter() - t0 > 1.0:
+    if time.perf_counter() - t0 > 5.0:
         print(f"{PROG}: kernels ready after {time.perf_counter() - t0:.0f} s", file=sys.stderr)
+
+
+def _ratio(res: PlanResult, exact: float) -> str:
+    """A length over the exact optimum, for the demo's table."""
+    if not (res.ok and math.isfinite(exact) and exact > 0):
+        return "-"
+    return f"{res.length / exact:.4f}"
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
@@ -430,6 +437,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
           f"{len(pmap.vertices)} vertices; start {_fmt_point(start)} -> goal {_fmt_point(goal)}")
     _warm_up([*PLANNERS.values(), *gridbridge.PLANNERS.values()])
     rows, roadmap, failed = [], None, False
+    exact = math.nan  # the visibility graph's length: the exact optimum
     panels: dict[str, tuple[list[PlanResult], list[str]]] = {}
 
     def drawn(family: str, res: PlanResult, name: str) -> None:
@@ -443,21 +451,22 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         except PolyplanError as exc:
             # One planner that cannot handle this map should not hide the others' rows.
             print(f"{PROG}: warning: planner {name}: {exc}", file=sys.stderr)
-            rows.append([name, "error", "-", "-", "-", "-"])
+            rows.append([name, "error", "-", "-", "-", "-", "-"])
             failed = True
             continue
         drawn("exact" if cls.optimal else "approximate", res, name)
         failed |= not res.ok
         if name == "visibility_graph":
             roadmap = getattr(planner, "graph", None)
-        rows.append([name, str(res.status), _fmt_length(res), str(res.stats.expansions),
-                     f"{query_ms:.2f}", f"{build_ms:.2f}"])
+            exact = res.length
+        rows.append([name, str(res.status), _fmt_length(res), _ratio(res, exact),
+                     str(res.stats.expansions), f"{query_ms:.2f}", f"{build_ms:.2f}"])
     for row in demo_rows(pmap, start, goal):
         name = f"{row.planner}@{row.resolution:g}"
         res = row.result
         if res is None:
             print(f"{PROG}: warning: planner {name}: {row.note}", file=sys.stderr)
-            rows.append([name, row.status, "-", "-", "-", f"{1e3 * row.build_s:.2f}"])
+            rows.append([name, row.status, "-", "-", "-", "-", f"{1e3 * row.build_s:.2f}"])
             failed = True
             continue
         cls = gridbridge.PLANNERS[row.planner]
@@ -465,9 +474,11 @@ def _cmd_demo(args: argparse.Namespace) -> int:
                   else "grid, uninformed")
         drawn(f"{family} @ {row.resolution:g}", res, row.planner)
         failed |= not res.ok
-        rows.append([name, str(res.status), _fmt_length(res), str(res.stats.expansions),
-                     f"{1e3 * row.query_s:.2f}", f"{1e3 * row.build_s:.2f}"])
-    print(_table(["planner", "status", "length", "expansions", "query ms", "build ms"], rows))
+        rows.append([name, str(res.status), _fmt_length(res), _ratio(res, exact),
+                     str(res.stats.expansions), f"{1e3 * row.query_s:.2f}",
+                     f"{1e3 * row.build_s:.2f}"])
+    print(_table(["planner", "status", "length", "x optimum", "expansions", "query ms",
+                  "build ms"], rows))
 
     figure = out_dir / f"demo_{label}.png"
     _save_panels(pmap, panels, roadmap, figure, f"{pmap.name or label}: start "

@@ -632,17 +632,18 @@ def _motion_validator_class(ob: Any) -> type:
 
 
 class OmplPeer(Peer):
-    """OMPL's sampling-based planners (RRT* or PRM) in the map's bounding box.
+    """OMPL's sampling-based planners (RRT*, PRM or PRM*) in the map's bounding box.
 
     Parameters
     ----------
     pmap : PolygonMap
-    planner : {"rrtstar", "prm"}, default "rrtstar"
-        RRT* starts a new tree for every query; PRM keeps its roadmap from query to query
-        (only the query is cleared), so it is used as the multi-query planner it is.
+    planner : {"rrtstar", "prm", "prmstar"}, default "rrtstar"
+        RRT* starts a new tree for every query; PRM and PRM* keep their roadmap from query to
+        query (only the query is cleared), so they are used as the multi-query planners
+        they are.
     time_limit : float, default 1.0
-        Seconds of ``solve`` per query (> 0). RRT* uses all of it; PRM stops at its first
-        solution.
+        Seconds of ``solve`` per query (> 0). RRT* and PRM* use all of it (they improve
+        their solution until then); PRM stops at its first solution.
     simplify : bool, default True
         Run OMPL's path simplifier on a solution.
     seed : int, default 0
@@ -674,7 +675,7 @@ class OmplPeer(Peer):
         from ompl import geometric as og
         from ompl import util as ou
 
-        self._planner_name = check_choice("planner", planner, ("rrtstar", "prm"))
+        self._planner_name = check_choice("planner", planner, ("rrtstar", "prm", "prmstar"))
         self._time_limit = check_number("time_limit", time_limit, above=0)
         self._simplify = check_flag("simplify", simplify)
         seed = check_int("seed", seed, minimum=0)
@@ -713,7 +714,8 @@ class OmplPeer(Peer):
         finally:
             ou.setLogLevel(level)
         self.ss = og.SimpleSetup(si)
-        self.planner = og.PRM(si) if self._planner_name == "prm" else og.RRTstar(si)
+        self.planner = {"prm": og.PRM, "prmstar": og.PRMstar,
+                        "rrtstar": og.RRTstar}[self._planner_name](si)
         self.ss.setPlanner(self.planner)
         self._start, self._goal = si.allocState(), si.allocState()
         self.ss.setStartAndGoalStates(self._start, self._goal)
@@ -722,7 +724,7 @@ class OmplPeer(Peer):
     def query(self, start: Any, goal: Any) -> PeerAnswer:
         pmap = self.space
         s, t = _ends(pmap, start, goal)
-        if self._planner_name == "prm":
+        if self._planner_name in ("prm", "prmstar"):
             self.planner.clearQuery()
         else:
             self.ss.clear()

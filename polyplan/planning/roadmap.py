@@ -36,7 +36,7 @@ __all__ = [
 ]
 
 #: Allowed values of the node attribute ``"kind"``.
-KINDS = ("vertex", "voronoi", "centroid", "portal")
+KINDS = ("vertex", "voronoi", "centroid", "portal", "sample")
 
 
 def make_roadmap(

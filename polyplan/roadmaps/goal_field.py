@@ -109,6 +109,22 @@ def _last_before_goal(pred, k):
     return last
 
 
+@nb.njit(cache=True)
+def _chain(pred, a, k):
+    """The node ids from ``a`` along ``pred`` to the last one before the goal (id ``k``)."""
+    n = 1
+    u = a
+    while pred[u] != k:
+        u = pred[u]
+        n += 1
+    out = np.empty(n, np.int64)
+    u = a
+    for i in range(n):
+        out[i] = u
+        u = pred[u]
+    return out
+
+
 class _FieldArrays(NamedTuple):
     """One goal's field as the query kernel reads it."""
 
@@ -389,11 +405,7 @@ class GoalField(PolygonPlanner):
         if a < 0:
             status = Status.BUDGET_EXHAUSTED if a == -2 else Status.NO_PATH
             return Plan(status, None, int(pops), int(generated), extra)
-        k = self._vg.arrays.n
-        chain = [int(a)]
-        while entry.pred[chain[-1]] != k:
-            chain.append(int(entry.pred[chain[-1]]))
-        pts = self._vg.arrays.pos[chain]
+        pts = self._vg.arrays.pos[_chain(entry.pred, int(a), self._vg.arrays.n)]
         if pts[0, 0] == s[0] and pts[0, 1] == s[1]:
             pts = pts[1:]  # the start is that graph node itself
         path = np.concatenate([s.reshape(1, 2), pts, t.reshape(1, 2)])

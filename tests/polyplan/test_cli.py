@@ -85,8 +85,13 @@ def _check_demo(capsys, tmp_path, args, png_name):
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert out.rstrip().endswith(f"figure: {png}")
     header = out.splitlines()[[r.startswith("planner ") for r in out.splitlines()].index(True)]
-    assert header.split() == ["planner", "status", "length", "expansions", "query", "ms",
-                              "build", "ms"]
+    assert header.split() == ["planner", "status", "length", "x", "optimum", "expansions",
+                              "query", "ms", "build", "ms"]
+    # The ratio column is each length over the visibility graph's, never below 1.
+    for r in rows:
+        if r[3] != "-":
+            assert float(r[3]) == pytest.approx(float(r[2]) / exact, abs=2e-4)
+            assert float(r[3]) >= 1 - 1e-4
     return rows
 
 
@@ -159,7 +164,7 @@ def test_demo_shows_every_registered_planner(capsys, tmp_path, map_file, stand_i
     assert list(rows) == _expected_planners()
     assert rows[_Detour.name][1] == "solved"
     assert float(rows[_Detour.name][2]) >= float(rows["visibility_graph"][2])
-    assert rows[_Stuck.name][1:4] == ["budget_exhausted", "-", "7"]
+    assert rows[_Stuck.name][1:5] == ["budget_exhausted", "-", "-", "7"]
     assert (tmp_path / "demo_world.png").stat().st_size > 20_000
 
 

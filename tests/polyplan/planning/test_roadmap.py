@@ -76,7 +76,7 @@ def test_make_roadmap_kind_none_and_no_edges():
 
 
 def test_kinds_are_the_documented_ones():
-    assert KINDS == ("vertex", "voronoi", "centroid", "portal")
+    assert KINDS == ("vertex", "voronoi", "centroid", "portal", "sample")
 
 
 def _graph(**node_overrides) -> nx.Graph:
