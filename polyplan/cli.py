@@ -594,7 +594,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     seed = suite.seed if args.seed is None else args.seed
     from gridbridge.bridge.registries import planner_class
 
-    _warm_up([planner_class(p.name) for p in suite.planners if not p.peer])
+    _warm_up([planner_class(p.name) for p in suite.planners if not (p.peer or p.navigator)])
     rows = run_suite(suite, only=args.only, queries=args.queries, seed=seed,
                      progress=not args.no_progress, workers=args.workers,
                      scheduler=args.scheduler)

@@ -12,7 +12,7 @@ Keys are ``(k1, k2) = (min(g, rhs) + h(target, s) + k_m, min(g, rhs))``, smaller
 in the paper (Koenig & Likhachev 2002). Breaking ``k1`` ties towards the larger ``rhs``, as A*
 on grids breaks them towards the larger ``g``, shortens the first search but only moves its
 work into the repairs after the first detour, where an expansion costs more (navigation in
-``benchmarks/replanning.py`` took about 1.5 times as long), so the paper's rule stays.
+the replanning benchmark took about 1.5 times as long), so the paper's rule stays.
 
 Rounding. Path costs sum 1s and sqrt(2)s in different orders, so equal costs can differ in
 their last bits. Keys tie, ``g`` and ``rhs`` count as equal, and a relaxation lowers ``rhs``

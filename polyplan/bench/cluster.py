@@ -59,7 +59,7 @@ def run_on_dask(prepared: Sequence[Prepared], specs: Sequence[PlannerSpec],
     """Run every (map, planner) task on a local cluster of ``workers`` processes, or on the
     cluster at ``scheduler``; the rows in the order of a serial run."""
     distributed = _distributed()
-    names = sorted({s.name for s in specs if not s.peer})
+    names = sorted({s.name for s in specs if not (s.peer or s.navigator)})
     warm_up([planner_class(n) for n in names])  # fills the on-disk cache, one process
     cluster = local_cluster(workers) if scheduler is None else None
     try:

@@ -34,10 +34,15 @@ In a ``[[maps]]`` table: ``label``, ``pairs``, ``scen``, ``limit``, ``sample``,
 visibility-graph reference on a map too large for it).
 
 ``[[peers]]`` tables name other projects' planners (:mod:`polyplan.bench.peers`) with their
-options, like planners. A planner or peer table may also say ``max_map_size`` (skipped on
-larger maps) and ``max_queries`` (that many of each map's queries, evenly spread over them,
-for a slow one). A grid planner or grid peer on a polygon map takes
-``resolution`` and ``robot_radius``; on a grid map ``robot_radius`` only.
+options, like planners. ``[[navigators]]`` tables name :func:`gridbridge.navigate` runs
+(``dstar_lite``, ``astar``, ``backward_astar``, ``rtaa``: sense, replan and move in unknown
+terrain) with its options (``sensor_radius``, ``lookahead``, ...); a map may then be a
+``random_grid = { n = 128, density = 0.2, seed = 1 }``. A planner, peer or navigator table
+may also say ``maps`` (the labels of the maps it runs on), ``max_map_size`` (skipped on
+larger maps) and ``max_queries`` (that many of
+each map's queries, evenly spread over them, for a slow one). A grid planner, grid peer or
+navigator on a polygon map takes ``resolution`` and ``robot_radius``; on a grid map
+``robot_radius`` only.
 
 A path may start with ``{benchmarks}/``: the external benchmark data folder
 (``$POLYPLAN_BENCHMARKS``, else ``shared/benchmarks`` beside the suite file or the working
@@ -70,12 +75,12 @@ GRID_KEYS = ("resolution", "robot_radius")
 MIX_KINDS = ("random", "near", "far", "in_sight", "out_of_sight")
 
 _TOP = ("name", "seed", "repetitions", "time_limit", "baseline", "memory", "clearance",
-        "queries", "maps", "planners", "peers")
-_MAP = ("name", "path", "random_world", "label", "scen", "limit", "sample", "pairs",
-        "resolution", "optimum")
+        "queries", "maps", "planners", "peers", "navigators")
+_MAP = ("name", "path", "random_world", "random_grid", "label", "scen", "limit", "sample",
+        "pairs", "resolution", "optimum")
 
 #: The keys of a planner or peer table that the harness reads (the rest are its options).
-HARNESS_KEYS = ("name", "label", "max_map_size", "max_queries")
+HARNESS_KEYS = ("name", "label", "max_map_size", "max_queries", "maps")
 
 
 def benchmark_data(near: Path | None = None) -> Path | None:
@@ -119,7 +124,8 @@ class MapSpec:
 @dataclass(frozen=True)
 class PlannerSpec:
     """One planner (or, with ``peer``, one peer) of a suite: its name, options and label;
-    ``max_map_size`` skips it on larger maps (polygon vertices or free cells) and
+    ``maps`` runs it on those map labels only, ``max_map_size`` skips it on larger maps
+    (polygon vertices or free cells) and
     ``max_queries`` answers that many of each map's queries, evenly spread over them (for
     a slow peer: scenario files list their queries from short to long)."""
 
@@ -127,8 +133,10 @@ class PlannerSpec:
     options: dict[str, Any]
     label: str
     peer: bool = False
+    navigator: bool = False
     max_map_size: int | None = None
     max_queries: int | None = None
+    maps: tuple[str, ...] | None = None
 
     def picks(self, n: int) -> list[int]:
         """The indices of the queries it answers, of ``n``."""
@@ -194,10 +202,10 @@ def _map_spec(i: int, table: Any, base: Path | None, queries: dict) -> MapSpec:
     if not isinstance(table, dict):
         raise option_error(where, "a table such as { name = \"office\" }", table)
     _check_keys(table, _MAP, where)
-    kinds = [k for k in ("name", "path", "random_world") if k in table]
+    kinds = [k for k in ("name", "path", "random_world", "random_grid") if k in table]
     if len(kinds) != 1:
-        raise InvalidOptionError(f"{where} must have exactly one of name, path, random_world; "
-                                 f"got {kinds or 'none'}")
+        raise InvalidOptionError(f"{where} must have exactly one of name, path, random_world, "
+                                 f"random_grid; got {kinds or 'none'}")
     kind = kinds[0]
     value = table[kind]
     scen, missing = None, ""
@@ -223,6 +231,18 @@ def _map_spec(i: int, table: Any, base: Path | None, queries: dict) -> MapSpec:
         raise option_error(f"{where}.optimum", "true or false", optimum)
     common = dict(scen=scen, limit=limit, sample=sample, pairs=pairs, resolution=resolution,
                   optimum=optimum)
+    if kind == "random_grid":
+        if not isinstance(value, dict):
+            raise option_error(f"{where}.random_grid",
+                               "a table such as { n = 128, density = 0.2, seed = 1 }", value)
+        _check_keys(value, ("n", "density", "seed"), f"{where}.random_grid")
+        n = check_int(f"{where}.random_grid.n", value.get("n"), minimum=2)
+        density = check_number(f"{where}.random_grid.density", value.get("density", 0.2),
+                               minimum=0, maximum=0.9)
+        seed = check_int(f"{where}.random_grid.seed", value.get("seed", 0), minimum=0)
+        label = table.get("label", f"random_grid({n}, {density:g}, seed={seed})")
+        return MapSpec("random_grid", {"n": n, "density": density, "seed": seed}, str(label),
+                       missing=missing, **common)
     if kind == "random_world":
         if not isinstance(value, dict):
             raise option_error(f"{where}.random_world", "a table such as { n = 50, seed = 3 }",
@@ -257,15 +277,20 @@ def _pairs(where: str, value: Any) -> tuple:
     return tuple(out)
 
 
-def _planner_spec(i: int, table: Any, peer: bool) -> PlannerSpec:
-    where = f"{'peers' if peer else 'planners'}[{i}]"
+def _planner_spec(i: int, table: Any, peer: bool, navigator: bool = False) -> PlannerSpec:
+    where = f"{'peers' if peer else 'navigators' if navigator else 'planners'}[{i}]"
     if not isinstance(table, dict) or "name" not in table:
         raise option_error(where, "a table with a name, such as { name = \"astar\" }", table)
     options = {k: v for k, v in table.items() if k not in HARNESS_KEYS}
-    limits = {k: check_int(f"{where}.{k}", table[k], minimum=1)
-              for k in ("max_map_size", "max_queries") if k in table}
+    limits: dict[str, Any] = {k: check_int(f"{where}.{k}", table[k], minimum=1)
+                              for k in ("max_map_size", "max_queries") if k in table}
+    if "maps" in table:
+        names = table["maps"]
+        if not isinstance(names, list) or not all(isinstance(x, str) for x in names):
+            raise option_error(f"{where}.maps", "a list of map labels", names)
+        limits["maps"] = tuple(names)
     return PlannerSpec(str(table["name"]), options, str(table.get("label", table["name"])),
-                       peer=peer, **limits)
+                       peer=peer, navigator=navigator, **limits)
 
 
 def _mix(value: Any) -> dict[str, float]:
@@ -325,12 +350,15 @@ def load_suite(source: str | Path | dict) -> Suite:
     maps = data.get("maps")
     planners = data.get("planners", [])
     peers = data.get("peers", [])
+    navigators = data.get("navigators", [])
     if not isinstance(maps, list) or not maps:
         raise InvalidOptionError(f"{label}: a suite needs at least one [[maps]] table")
-    if not isinstance(planners, list) or not isinstance(peers, list) or not planners + peers:
+    if not all(isinstance(x, list) for x in (planners, peers, navigators)) or \
+            not planners + peers + navigators:
         raise InvalidOptionError(f"{label}: a suite needs at least one [[planners]] table")
     specs = tuple(_planner_spec(i, p, False) for i, p in enumerate(planners)) + \
-        tuple(_planner_spec(i, p, True) for i, p in enumerate(peers))
+        tuple(_planner_spec(i, p, True) for i, p in enumerate(peers)) + \
+        tuple(_planner_spec(i, p, False, True) for i, p in enumerate(navigators))
     labels = [p.label for p in specs]
     for lab in labels:
         if labels.count(lab) > 1:

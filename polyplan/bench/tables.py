@@ -119,10 +119,10 @@ def markdown(rows: Sequence[dict[str, Any]], baseline: str = "") -> str:
     ratios = time_ratios(rows, baseline)
     clear = any(math.isfinite(v.get("clearance", math.nan)) for v in g.values())
     head = ["map", "planner", "correct", "median length",
-            "length / reference: median, mean (worst)",
+            "length / reference: median, mean (worst)", "median expansions",
             "median query ms", "build s", f"time x {baseline or 'first'}"]
     if clear:
-        head[5:5] = ["min clearance", "mean clearance"]
+        head[6:6] = ["min clearance", "mean clearance"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for (m, p), v in g.items():
         if "skipped" in v:
@@ -130,11 +130,11 @@ def markdown(rows: Sequence[dict[str, Any]], baseline: str = "") -> str:
             continue
         cells = [m, p, f"{v['correct']}/{v['queries']}", f"{v['median_length']:.3f}",
                  f"{v['median_ratio']:.4f}, {v['mean_ratio']:.4f} ({v['max_ratio']:.4f})",
-                 f"{v['median_ms']:.3f}",
+                 f"{v['median_expansions']:.0f}", f"{v['median_ms']:.3f}",
                  f"{v['build_s']:.3f}",
                  f"{ratios.get((m, p), math.nan):.2f}"]
         if clear:
-            cells[5:5] = [f"{v['clearance']:.3f}", f"{v['mean_clearance']:.3f}"]
+            cells[6:6] = [f"{v['clearance']:.3f}", f"{v['mean_clearance']:.3f}"]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 

@@ -23,10 +23,11 @@ import gridbridge
 import polyplan
 from gridbridge.bridge.registries import planner_class, warm_up
 from gridbridge.bridge.worlds import planner_setting, polygon_map_of, read_world
+from gridbridge.replanning.navigate import NAV_PLANNERS
 from polyplan import datasets
-from polyplan.bench.queries import Query, sample_queries
+from polyplan.bench.queries import Query, sample_queries, split_counts
 from polyplan.bench.suite import MapSpec, PlannerSpec, grid_options
-from polyplan.core import Status, path_length
+from polyplan.core import Status, check_choice, check_number, path_length
 from polyplan.errors import InvalidOptionError, InvalidQueryError, PolyplanError
 from polyplan.maps import PolygonMap
 from polyplan.testing import assert_path_valid
@@ -47,8 +48,18 @@ TIME_COLUMNS = ("build_s", "compile_s", "first_query_s", "query_s")
 TIMEOUTS_BEFORE_SKIP = 3
 
 
+def random_grid(n: int, density: float, seed: int) -> gridbridge.OccupancyGrid:
+    """An ``n`` x ``n`` grid whose cells are blocked independently with probability
+    ``density`` (seeded)."""
+    rng = np.random.default_rng(seed)
+    return gridbridge.OccupancyGrid(rng.random((n, n)) < density)
+
+
 def load_map(spec: MapSpec) -> Any:
     """The world a suite entry names: a PolygonMap, a NavMesh or an OccupancyGrid."""
+    if spec.kind == "random_grid":
+        v = spec.value
+        return random_grid(v["n"], v["density"], v["seed"])
     if spec.kind == "random_world":
         v = spec.value
         return polyplan.random_world(v["n"], seed=v.get("seed", 0), size=v.get("size", 100.0))
@@ -59,17 +70,24 @@ def load_map(spec: MapSpec) -> Any:
 
 @dataclass
 class Prepared:
-    """One map ready for its tasks: the world, its polygon map, the queries with their
-    reference lengths, and its size (polygon vertices, or free cells of a grid)."""
+    """One map ready for its tasks: the world, its polygon map (made when first asked for:
+    vectorising a large grid is not free, and a navigation needs none), the queries with
+    their reference lengths, and its size (polygon vertices, or free cells of a grid)."""
 
     label: str
     world: Any
-    pmap: PolygonMap
+    polygon: PolygonMap | None
     queries: list[Query]
     size: int
     reference: str = ""
     missing: str = ""
     extra: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def pmap(self) -> PolygonMap:
+        if self.polygon is None:
+            self.polygon = polygon_map_of(self.world)[0]
+        return self.polygon
 
 
 def prepare_map(spec: MapSpec, *, count: int, mix: dict[str, float], seed: int,
@@ -81,11 +99,15 @@ def prepare_map(spec: MapSpec, *, count: int, mix: dict[str, float], seed: int,
     if spec.missing:
         return Prepared(spec.label, None, None, [], 0, missing=spec.missing)  # type: ignore
     world = load_map(spec)
-    pmap, _ = polygon_map_of(world)
     if isinstance(world, gridbridge.OccupancyGrid):
-        size = int(np.count_nonzero(world.free))
+        pmap, size = None, int(np.count_nonzero(world.free))
     else:
+        pmap = polygon_map_of(world)[0]
         size = len(pmap.vertices)
+    if spec.kind == "random_grid":
+        return _grid_queries(spec, world, count, mix, seed, size)
+    if pmap is None and (spec.scen is None or spec.optimum):
+        pmap = polygon_map_of(world)[0]
     if spec.scen is not None:
         scens = gridbridge.read_scenarios(spec.scen)[:spec.limit]
         if spec.sample is not None and spec.sample < len(scens):
@@ -114,6 +136,43 @@ def prepare_map(spec: MapSpec, *, count: int, mix: dict[str, float], seed: int,
     exact = polyplan.VisibilityGraph(pmap)
     queries = [q._replace(optimum=exact.query(q.start, q.goal).length) for q in queries]
     return Prepared(spec.label, world, pmap, queries, size, "visibility_graph")
+
+
+def _grid_queries(spec: MapSpec, grid: Any, count: int, mix: dict[str, float], seed: int,
+                  size: int) -> Prepared:
+    """Queries of a random grid: given pairs, or seeded pairs of free cell centres in its
+    largest free component (``far``: at least half the grid's side apart in either axis);
+    the reference is the exact 8-connected length (A* on the grid)."""
+    if spec.pairs:
+        queries = [Query(s, t, "given") for s, t in spec.pairs]
+    else:
+        bad = [k for k in mix if k not in ("random", "far")]
+        if bad:
+            raise InvalidOptionError(f"map {spec.label!r}: a random grid's queries are "
+                                     f"random or far pairs, not {', '.join(bad)}")
+        labels, n = grid.free_components()
+        if n == 0:
+            raise InvalidOptionError(f"map {spec.label!r} has no free cell")
+        big = int(np.argmax(np.bincount(labels.ravel())[1:])) + 1
+        cells = np.argwhere(labels == big)
+        rng = np.random.default_rng(seed)
+        side = max(grid.shape)
+        queries = []
+        for kind, k in split_counts(count, mix).items():
+            got = 0
+            for _ in range(1000 * max(k, 1)):
+                if got == k:
+                    break
+                a, b = cells[rng.integers(len(cells), size=2)]
+                if (a == b).all() or (kind == "far" and np.abs(a - b).max() < side // 2):
+                    continue
+                queries.append(Query(_point(grid, tuple(a)), _point(grid, tuple(b)), kind))
+                got += 1
+    if not spec.optimum:
+        return Prepared(spec.label, grid, None, queries, size, "none")
+    astar = gridbridge.AStar(grid)
+    queries = [q._replace(optimum=astar.query(q.start, q.goal).length) for q in queries]
+    return Prepared(spec.label, grid, None, queries, size, "grid A* (8-connected)")
 
 
 def _point(grid: Any, cell: tuple[int, int]) -> tuple[float, float]:
@@ -223,6 +282,98 @@ def _peak_mb(build: Callable[[], Any]) -> float:
         tracemalloc.stop()
 
 
+#: The options of a navigator besides those of :func:`gridbridge.navigate`
+#: (``sensor_cells``: the sensor radius in cells, for suites whose maps differ in cell size).
+_NAV_KEYS = ("resolution", "robot_radius", "sensor_cells")
+
+
+def _trajectory_fault(grid: Any, cells: np.ndarray, rule: Any) -> str:
+    """Why a navigation's cell sequence is not a valid move sequence on ``grid`` (every
+    cell free, every step one allowed move of ``rule``), or "" when it is."""
+    blocked = grid.blocked
+    if len(cells) and blocked[cells[:, 0], cells[:, 1]].any():
+        return "the trajectory enters a blocked cell"
+    steps = np.diff(cells, axis=0)
+    if len(steps) and (np.abs(steps).max() > 1 or (steps == 0).all(axis=1).any()):
+        return "the trajectory jumps or stands still between steps"
+    diag = np.flatnonzero((steps != 0).all(axis=1))
+    if len(diag) and rule.connectivity == 4:
+        return "the trajectory moves diagonally under 4-connectivity"
+    if len(diag):
+        a = cells[diag]
+        side1 = blocked[a[:, 0] + steps[diag, 0], a[:, 1]]
+        side2 = blocked[a[:, 0], a[:, 1] + steps[diag, 1]]
+        cut = (side1 & side2) if rule.corner_cutting else (side1 | side2)
+        if cut.any():
+            return "the trajectory cuts a blocked corner"
+    return ""
+
+
+def _navigation_rows(prepared: Prepared, spec: PlannerSpec, repetitions: int,
+                     time_limit: float, tick: Callable[[int], None] | None
+                     ) -> list[dict[str, Any]]:
+    """A navigator's rows: one :func:`gridbridge.navigate` run per query and repetition,
+    from the cell of the start to the cell of the goal (their centres), on the map's grid
+    (its raster at ``resolution`` on a polygon map). ``length`` is the distance driven,
+    ``query_s`` the planning time of the run (compilation apart, in ``compile_s``),
+    ``expansions`` its total; the trajectory is checked move by move on the grid."""
+    opts = {k: v for k, v in spec.options.items() if k not in _NAV_KEYS}
+    res, radius, _ = grid_options(spec)
+    check_choice(f"navigator {spec.label!r}", spec.name, NAV_PLANNERS)
+    t0 = time.perf_counter()
+    world = prepared.world
+    try:
+        if isinstance(world, gridbridge.OccupancyGrid):
+            # Moves are checked on the grid itself: no polygon map is needed.
+            grid = world.inflate(radius) if radius else world
+        else:
+            grid = planner_setting(gridbridge.AStar, world, robot_radius=radius,
+                                   resolution=res, check_map=prepared.pmap).space
+    except PolyplanError as exc:
+        return [_row(prepared, spec, -1, 0, "build_error", note=" ".join(str(exc).split()))]
+    if "sensor_cells" in spec.options:
+        opts["sensor_radius"] = grid.resolution * check_number(
+            f"navigator {spec.label!r}: sensor_cells", spec.options["sensor_cells"], minimum=1)
+    rule = gridbridge.MovementRule(connectivity=opts.get("connectivity", 8),
+                                   corner_cutting=opts.get("corner_cutting", False))
+    common: dict[str, Any] = {"build_s": time.perf_counter() - t0, "compile_s": 0.0}
+    rows: list[dict[str, Any]] = []
+    first = True
+    for k in spec.picks(len(prepared.queries)):
+        q = prepared.queries[k]
+        for rep in range(repetitions):
+            try:
+                ends = [grid.cell_to_world(grid.check_point(p, role)[1])
+                        for p, role in ((q.start, "start"), (q.goal, "goal"))]
+                nav = gridbridge.navigate(grid, ends[0], ends[1], planner=spec.name, **opts)
+            except InvalidQueryError as exc:
+                rows.append(_row(prepared, spec, k, rep, "invalid_query", **common,
+                                 note=" ".join(str(exc).split())))
+                continue
+            if first:
+                common["compile_s"], first = nav.compile_s, False
+            query_s = float(nav.replan_times.sum())
+            status = "solved" if nav.reached else str(nav.status)
+            length, note = (path_length(nav.trajectory), "") if nav.reached else (math.inf, "")
+            if nav.reached:
+                note = _trajectory_fault(grid, nav.cells, rule)
+                if note:
+                    status, length = "invalid_path", math.inf
+            if query_s > time_limit:
+                status, length, note = "timeout", math.inf, f"over {time_limit:g} s"
+            counters = {"steps": int(len(nav.cells) - 1), "replans": int(nav.replanned.sum()),
+                        "updated": int(nav.updated.sum()),
+                        "max_step_ms": float(1e3 * nav.replan_times.max())
+                        if len(nav.replan_times) else 0.0}
+            rows.append(_row(prepared, spec, k, rep, status, length, **common,
+                             expansions=int(nav.expanded.sum()),
+                             counters=json.dumps(counters, sort_keys=True), query_s=query_s,
+                             note=note))
+        if tick is not None:
+            tick(repetitions)
+    return rows
+
+
 def run_task(prepared: Prepared, spec: PlannerSpec, *, repetitions: int = 1,
              time_limit: float = math.inf, memory: bool = False, clearance: bool = False,
              tick: Callable[[int], None] | None = None) -> list[dict[str, Any]]:
@@ -237,9 +388,14 @@ def run_task(prepared: Prepared, spec: PlannerSpec, *, repetitions: int = 1,
     """
     if prepared.missing:
         return [_row(prepared, spec, -1, 0, "skipped", note=prepared.missing)]
+    if spec.maps is not None and prepared.label not in spec.maps:
+        return [_row(prepared, spec, -1, 0, "skipped",
+                     note=f"runs only on {', '.join(spec.maps)}")]
     if spec.max_map_size is not None and prepared.size > spec.max_map_size:
         return [_row(prepared, spec, -1, 0, "skipped",
                      note=f"map size {prepared.size} over max_map_size {spec.max_map_size}")]
+    if spec.navigator:
+        return _navigation_rows(prepared, spec, repetitions, time_limit, tick)
     try:
         build, check, compile_s, setup_s, answer = _builder(spec, prepared)
     except PolyplanError as exc:

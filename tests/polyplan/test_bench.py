@@ -359,3 +359,46 @@ def test_shared_moving_ai_suite_matches_the_scenario_lengths():
     # The older scenario file prints 6 significant digits.
     assert all(r["status"] == "solved" and abs(r["length"] - r["optimum"]) <= 1e-5 *
                max(1.0, r["optimum"]) for r in rows)
+
+
+def test_navigators_on_a_random_grid_and_a_polygon_map():
+    suite = load_suite('[queries]\ncount = 3\nmix = { far = 1 }\n'
+                       '[[maps]]\nrandom_grid = { n = 40, density = 0.2, seed = 2 }\n'
+                       '[[navigators]]\nname = "dstar_lite"\nsensor_cells = 2\n'
+                       '[[navigators]]\nname = "astar"\nsensor_cells = 2\n'
+                       '[[navigators]]\nname = "rtaa"\nsensor_cells = 2\n')
+    rows = run_suite(suite)
+    assert len(rows) == 3 * 3 and {r["reference"] for r in rows} == {"grid A* (8-connected)"}
+    for r in rows:
+        assert r["status"] == "solved", r
+        # Driven in unknown terrain: never shorter than the optimum on the known grid.
+        assert r["length"] >= r["optimum"] * (1 - 1e-9)
+        assert r["expansions"] > 0 and json.loads(r["counters"])["steps"] > 0
+    # A navigator on a polygon map drives on its raster.
+    office = load_suite('[queries]\npairs = [[[2.0, 2.0], [27.0, 17.0]]]\n[[maps]]\n'
+                        'name = "office"\n[[navigators]]\nname = "dstar_lite"\n'
+                        'resolution = 0.25\nsensor_cells = 3\n')
+    (row,) = run_suite(office)
+    assert row["status"] == "solved" and row["ratio"] >= 1.0
+
+
+def test_a_trajectory_that_cuts_a_corner_or_jumps_is_caught():
+    from polyplan.bench.tasks import _trajectory_fault
+
+    blocked = np.zeros((3, 3), bool)
+    blocked[0, 1] = True
+    grid = gridbridge.OccupancyGrid(blocked)
+    rule = gridbridge.MovementRule()
+    assert _trajectory_fault(grid, np.array([[0, 0], [1, 0], [1, 1]]), rule) == ""
+    assert "corner" in _trajectory_fault(grid, np.array([[0, 0], [1, 1]]), rule)
+    assert _trajectory_fault(grid, np.array([[0, 0], [1, 1]]),
+                             gridbridge.MovementRule(corner_cutting=True)) == ""
+    assert "jumps" in _trajectory_fault(grid, np.array([[0, 0], [2, 0]]), rule)
+    assert "blocked" in _trajectory_fault(grid, np.array([[0, 0], [0, 1]]), rule)
+
+
+def test_an_unknown_navigator_is_named():
+    suite = load_suite('[queries]\ncount = 1\n[[maps]]\nrandom_grid = { n = 16 }\n'
+                       '[[navigators]]\nname = "dijkstra"\n')
+    with pytest.raises(InvalidOptionError, match="dijkstra"):
+        run_suite(suite)
