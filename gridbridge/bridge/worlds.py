@@ -23,8 +23,10 @@ from __future__ import annotations
 
 import inspect
 from collections.abc import Callable
+from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import Any
 
 from gridbridge.bridge.rasterize import rasterize
 from gridbridge.bridge.vectorize import vectorize
@@ -94,13 +96,19 @@ def polygon_map_of(world: Any) -> tuple[PolygonMap, NavMesh | None]:
                              f"{type(world).__name__}")
 
 
-class Setting(NamedTuple):
+@dataclass
+class Setting:
     """What a planner is built on: ``build(space, **options)`` makes it; every path it
-    returns must stay in ``check_map`` (the free space it was given, as a polygon map)."""
+    returns must stay in ``check_map``, the free space it was given as a polygon map (made
+    on first use: a caller that only plans never pays for vectorising or inflating it)."""
 
     space: Any
-    build: Callable[[Any], Any]
-    check_map: PolygonMap
+    build: Callable[..., Any]
+    free: Callable[[], PolygonMap]
+
+    @cached_property
+    def check_map(self) -> PolygonMap:
+        return self.free()
 
 
 def planner_setting(cls: type, world: Any, *, robot_radius: float = 0.0,
@@ -122,15 +130,17 @@ def planner_setting(cls: type, world: Any, *, robot_radius: float = 0.0,
     if issubclass(cls, GridPlanner):
         if isinstance(world, OccupancyGrid):
             grid = world.inflate(robot_radius) if robot_radius else world
-            free = check_map if check_map is not None and not robot_radius else vectorize(grid)
-            return Setting(grid, cls, free)
+            if check_map is not None and not robot_radius:
+                return Setting(grid, cls, lambda: check_map)
+            return Setting(grid, cls, lambda: vectorize(grid))
         if resolution is None:
             raise InvalidOptionError(f"grid planner {cls.name!r} on a polygon map needs a "
                                      "resolution, the cell size in map units")
         pmap = check_map if check_map is not None else polygon_map_of(world)[0]
         grid = rasterize(pmap, resolution, robot_radius=robot_radius)
         # A conservative raster's free cells lie inside the grown map's free space.
-        return Setting(grid, cls, pmap.inflate(robot_radius) if robot_radius else pmap)
+        return Setting(grid, cls,
+                       (lambda: pmap.inflate(robot_radius)) if robot_radius else (lambda: pmap))
     if check_map is not None and not isinstance(world, NavMesh):
         pmap, mesh = check_map, None
     else:
@@ -138,5 +148,5 @@ def planner_setting(cls: type, world: Any, *, robot_radius: float = 0.0,
     if robot_radius:
         pmap, mesh = pmap.inflate(robot_radius), None
     if mesh is not None and "mesh" in inspect.signature(cls).parameters:
-        return Setting(pmap, lambda m, **options: cls(m, mesh=mesh, **options), pmap)
-    return Setting(pmap, cls, pmap)
+        return Setting(pmap, lambda m, **options: cls(m, mesh=mesh, **options), lambda: pmap)
+    return Setting(pmap, cls, lambda: pmap)

@@ -105,7 +105,6 @@ def read_results(path: str | Path) -> tuple[dict[str, Any], list[dict[str, Any]]
         raise InvalidMapError(f"{str(path)!r} is not a results.json written by polyplan bench "
                               "(it needs 'meta' and 'rows')") from None
     special = {"nan": math.nan, "inf": math.inf, "-inf": -math.inf}
-    rows = [{k: special.get(v, v) if isinstance(v, str) else (math.inf if v is None and k in
-                                                              ("length", "ratio") else v)
-             for k, v in r.items()} for r in raw]
+    rows = [{k: special.get(v, v) if isinstance(v, str) else v for k, v in r.items()}
+            for r in raw]
     return meta, rows

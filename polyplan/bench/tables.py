@@ -145,6 +145,14 @@ def regression(new: Sequence[dict[str, Any]], old: Sequence[dict[str, Any]]) -> 
     the regression view of ``polyplan bench report NEW.json --against OLD.json``."""
     gn, go = groups(new), groups(old)
     by_query = {(r["map"], r["planner"], r["query"], r["repetition"]): r for r in old}
+    changed: dict[tuple[str, str], int] = {}
+    for r in new:
+        o = by_query.get((r["map"], r["planner"], r["query"], r["repetition"]))
+        same = o is not None and o["status"] == r["status"] and (
+            r["length"] == o["length"] or
+            abs(r["length"] - o["length"]) <= 1e-9 * max(1.0, abs(o["length"])))
+        key = (r["map"], r["planner"])
+        changed[key] = changed.get(key, 0) + (not same)
     head = (f"{'map':<26} {'planner':<26} {'old ms':>9} {'new ms':>9} {'new/old':>8} "
             f"{'old build':>9} {'new build':>9} {'changed':>8}")
     lines = [head, "-" * len(head)]
@@ -154,16 +162,7 @@ def regression(new: Sequence[dict[str, Any]], old: Sequence[dict[str, Any]]) -> 
             lines.append(f"{key[0]:<26} {key[1]:<26} "
                          f"{'only in the new run' if w is None else 'skipped in one run'}")
             continue
-        changed = 0
-        for r in new:
-            if (r["map"], r["planner"]) != key:
-                continue
-            o = by_query.get((r["map"], r["planner"], r["query"], r["repetition"]))
-            if o is None or o["status"] != r["status"] or not (
-                    r["length"] == o["length"] or
-                    abs(r["length"] - o["length"]) <= 1e-9 * max(1.0, abs(o["length"]))):
-                changed += 1
         lines.append(f"{key[0]:<26} {key[1]:<26} {w['median_ms']:>9.3f} {v['median_ms']:>9.3f} "
                      f"{v['median_ms'] / w['median_ms']:>8.2f} {w['build_s']:>9.3f} "
-                     f"{v['build_s']:>9.3f} {changed:>8}")
+                     f"{v['build_s']:>9.3f} {changed[key]:>8}")
     return "\n".join(lines)

@@ -25,6 +25,7 @@ from gridbridge.bridge.registries import planner_class, warm_up
 from gridbridge.bridge.worlds import planner_setting, polygon_map_of, read_world
 from gridbridge.replanning.navigate import NAV_PLANNERS
 from polyplan import datasets
+from polyplan.bench.peers import PeerUnavailable, peer_class
 from polyplan.bench.queries import Query, sample_queries, split_counts
 from polyplan.bench.suite import MapSpec, PlannerSpec, grid_options
 from polyplan.core import Status, check_choice, check_number, path_length
@@ -199,8 +200,6 @@ def _builder(spec: PlannerSpec, prepared: Prepared) -> tuple[Callable[[], Any], 
     turns ``(planner, s, t)`` into ``(status, path, length, expansions, generated,
     counters)``."""
     if spec.peer:
-        from polyplan.bench.peers import peer_class
-
         cls = peer_class(spec.name)
         t0 = time.perf_counter()
         space, check, opts = _peer_space(cls, spec, prepared)
@@ -353,12 +352,13 @@ def _navigation_rows(prepared: Prepared, spec: PlannerSpec, repetitions: int,
             if first:
                 common["compile_s"], first = nav.compile_s, False
             query_s = float(nav.replan_times.sum())
-            status = "solved" if nav.reached else str(nav.status)
-            length, note = (path_length(nav.trajectory), "") if nav.reached else (math.inf, "")
+            status, length, note = str(nav.status), math.inf, ""
             if nav.reached:
                 note = _trajectory_fault(grid, nav.cells, rule)
                 if note:
-                    status, length = "invalid_path", math.inf
+                    status = "invalid_path"
+                else:
+                    status, length = "solved", path_length(nav.trajectory)
             if query_s > time_limit:
                 status, length, note = "timeout", math.inf, f"over {time_limit:g} s"
             counters = {"steps": int(len(nav.cells) - 1), "replans": int(nav.replanned.sum()),
@@ -398,10 +398,7 @@ def run_task(prepared: Prepared, spec: PlannerSpec, *, repetitions: int = 1,
         return _navigation_rows(prepared, spec, repetitions, time_limit, tick)
     try:
         build, check, compile_s, setup_s, answer = _builder(spec, prepared)
-    except PolyplanError as exc:
-        # A peer that is not installed is skipped with its one-line reason.
-        if type(exc).__name__ != "PeerUnavailable":
-            raise
+    except PeerUnavailable as exc:
         return [_row(prepared, spec, -1, 0, "skipped", note=exc.reason)]
     t0 = time.perf_counter()
     try:

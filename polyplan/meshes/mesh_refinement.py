@@ -164,8 +164,8 @@ class MeshRefinement(MeshPlanner):
         entry, cached = self.field._field_of(t)
         cs = int(self.mesh.locate(s)[0])
         if cs < 0:
-            self.pmap.check_point(s, "start")
-            cs = int(self.mesh.locate_ends(s, t, self.pmap)[0][0])
+            # In no cell: this raises, and asks the map to say where the start lies.
+            self.mesh.locate_ends(s, t, self.pmap)
         extra: dict[str, Any] = {"field_cached": cached, "start_cell": cs, "fallback": False}
         fa = entry.arrays
         vg = self.field._vg

@@ -95,14 +95,16 @@ def _sample(pmap: PolygonMap, n: int, sampler: str,
     return np.concatenate([narrow, rest]), len(narrow)
 
 
-def _knn_pairs(pts: np.ndarray, among: np.ndarray, k: int) -> np.ndarray:
-    """Each point joined to its ``k`` nearest of the points ``among`` (indices)."""
-    if not len(among):
-        return np.empty((0, 2), np.int64)
-    kk = min(k + 1, len(among))
-    _, nb = cKDTree(pts[among]).query(pts, kk)
+def _knn_pairs(pts: np.ndarray, among: np.ndarray, tree: cKDTree | None,
+               k: int) -> tuple[np.ndarray, np.ndarray]:
+    """Each point joined to its ``k`` nearest of the points ``among`` (indices; ``tree``
+    holds ``pts[among]``): the pairs, and each point's distances to those neighbours."""
+    if tree is None:
+        return np.empty((0, 2), np.int64), np.empty((len(pts), 0))
+    d, nb = tree.query(pts, min(k + 1, len(among)))
     nb = among[np.asarray(nb).reshape(len(pts), -1)]
-    return np.column_stack([np.repeat(np.arange(len(pts)), nb.shape[1]), nb.reshape(-1)])
+    pairs = np.column_stack([np.repeat(np.arange(len(pts)), nb.shape[1]), nb.reshape(-1)])
+    return pairs, np.asarray(d).reshape(len(pts), -1)
 
 
 def prm_star_k(n: int) -> int:
@@ -172,21 +174,23 @@ class PRM(PolygonPlanner):
         self.k = check_int("k", k, minimum=1)
         t0 = time.perf_counter()
         pts, n_narrow = _sample(pmap, n, self.sampler, np.random.default_rng(seed))
+        ids = np.arange(len(pts))
+        uni, narrow = ids[n_narrow:], ids[:n_narrow]
+        # Query ends attach to the nearest samples of either kind.
         self._tree = cKDTree(pts)
+        uni_tree = self._tree if not n_narrow else cKDTree(pts[uni]) if len(uni) else None
         # The narrow-passage samples crowd in clusters that would take up every nearest-
         # neighbour slot of the samples round them: each sample is joined to its k nearest
         # of either kind, so the uniform ones still cover open ground like a uniform PRM.
-        ids = np.arange(len(pts))
-        pairs = [_knn_pairs(pts, ids[n_narrow:], self.k), _knn_pairs(pts, ids[:n_narrow], self.k)]
-        if n_narrow and len(pts) > n_narrow + 1:
+        uni_pairs, uni_dist = _knn_pairs(pts, uni, uni_tree, self.k)
+        pairs = [uni_pairs, _knn_pairs(pts, narrow, cKDTree(pts[narrow]) if n_narrow else None,
+                                       self.k)[0]]
+        if n_narrow and len(uni) > 1:
             # A passage sample's k nearest uniform ones may all lie on one side of the
             # passage: it is joined to every uniform sample within the typical k-nearest
             # radius too, which reaches both sides.
-            uni = ids[n_narrow:]
-            tree = cKDTree(pts[uni])
-            d, _ = tree.query(pts[uni], min(self.k + 1, len(uni)))
-            radius = float(np.median(np.asarray(d).reshape(len(uni), -1)[:, -1]))
-            near = tree.query_ball_point(pts[:n_narrow], radius)
+            radius = float(np.median(uni_dist[n_narrow:, -1]))
+            near = uni_tree.query_ball_point(pts[:n_narrow], radius)
             pairs.append(np.array([(i, uni[j]) for i, js in enumerate(near) for j in js],
                                   dtype=np.int64).reshape(-1, 2))
         pairs = np.unique(np.sort(np.concatenate(pairs), axis=1), axis=0)
@@ -196,7 +200,6 @@ class PRM(PolygonPlanner):
             tested = len(pairs)
             pairs = pairs[pmap.segments_free(pts[pairs[:, 0]], pts[pairs[:, 1]])]
         self._pts = pts
-        self._edges = pairs
         self.graph = make_roadmap(pts, pairs, kind="sample")
         self.arrays = RoadmapArrays.from_edges(pts, pairs)
         self.build_stats = BuildStats.since(t0, nodes=len(pts), edges=len(pairs),

@@ -71,13 +71,20 @@ def test_prm_star_is_close_to_the_optimum_on_the_cluttered_map():
     assert float(np.median(ratios)) <= 1.25
 
 
-def test_a_query_leaves_the_planner_unchanged_and_attaches_through_a_pocket():
+def test_lazy_prm_drops_edges_for_one_query_only():
     pmap = polyplan.datasets.load("maze")
-    prm = PRM(pmap, n_samples=200, seed=0)
-    before = prm.arrays.weights.copy()
-    res = prm.query((0.5, 0.5), (11.5, 11.5))
-    assert res.ok or res.status is polyplan.Status.NO_PATH
-    np.testing.assert_array_equal(prm.arrays.weights, before)
+    lazy = PRM(pmap, n_samples=300, seed=0, variant="lazy")
+    before = lazy.arrays.weights.copy()
+    pts = pmap.sample_free(20, seed=1)
+    dropped = 0
+    for s, t in zip(pts[:10], pts[10:]):
+        res = lazy.query(s, t)
+        if res.ok:
+            assert_path_valid(pmap, res, s, t)
+        dropped += res.stats.extra.get("edges_dropped", 0)  # 0 for a goal in sight
+    # The maze's walls block many candidate edges, yet the roadmap itself never changes.
+    assert dropped > 0
+    np.testing.assert_array_equal(lazy.arrays.weights, before)
 
 
 @pytest.mark.parametrize(("kwargs", "word"), [
