@@ -8,6 +8,7 @@ it, warms it up and answers every query, returning its rows
 
 from __future__ import annotations
 
+import inspect
 import json
 import math
 import time
@@ -222,6 +223,13 @@ def _builder(spec: PlannerSpec, prepared: Prepared) -> tuple[Callable[[], Any], 
         if "robot_radius" in opts:
             radius = grid_options(spec)[1]
             del opts["robot_radius"]
+    params = inspect.signature(cls).parameters
+    unknown = [k for k in opts if k not in params or k in ("pmap", "grid")]
+    if unknown:
+        allowed = [k for k, p in params.items() if p.kind is p.KEYWORD_ONLY]
+        raise InvalidOptionError(f"planner {spec.label!r}: unknown option {unknown[0]!r}; "
+                                 f"{cls.name} takes {', '.join(allowed) or 'no options'}"
+                                 f"{' (and resolution, robot_radius)' if res is not None else ''}")
     t0 = time.perf_counter()
     setting = planner_setting(cls, prepared.world, robot_radius=radius, resolution=res,
                               check_map=prepared.pmap)

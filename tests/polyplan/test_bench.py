@@ -402,3 +402,12 @@ def test_an_unknown_navigator_is_named():
                        '[[navigators]]\nname = "dijkstra"\n')
     with pytest.raises(InvalidOptionError, match="dijkstra"):
         run_suite(suite)
+
+
+@pytest.mark.parametrize(("planner", "extra"), [("polyanya", ""), ("astar", "resolution = 0.5\n")])
+def test_an_unknown_planner_option_is_named(planner, extra):
+    suite = load_suite(f'[queries]\ncount = 1\n[[maps]]\nname = "office"\n[[planners]]\n'
+                       f'name = "{planner}"\n{extra}colour = 1\n')
+    with pytest.raises(InvalidOptionError, match=f"planner '{planner}': unknown option "
+                                                 "'colour'"):
+        run_suite(suite)
