@@ -10,7 +10,9 @@
 * :func:`navigate` (a robot that senses, replans and moves) with :class:`MapChange`,
   :class:`Navigation`, :class:`Frame` and :class:`FrameLog`
   (:mod:`~gridbridge.replanning.navigate`), driving the planners through the agents of
-  :mod:`~gridbridge.replanning.agents`.
+  :mod:`~gridbridge.replanning.agents` over the simulated robot of
+  :mod:`~gridbridge.replanning.robot` (timed in compiled code by
+  :mod:`~gridbridge.replanning.clock`).
 
 Recorded navigations are drawn by :func:`gridbridge.animate` (:mod:`gridbridge.animation`).
 """

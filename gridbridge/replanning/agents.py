@@ -5,8 +5,11 @@ sensing changed (:meth:`Agent.update`) and names the robot's next cell each step
 (:meth:`Agent.plan`, answering an :class:`~gridbridge.replanning.dstar_lite.AgentStep` as
 :meth:`DStarLite.step <gridbridge.DStarLite.step>` does); for recorded runs it also shows its
 whole plan and its values (:meth:`Agent.path`, :meth:`Agent.values`, :meth:`Agent.rhs`),
-built only when asked for. :data:`AGENTS` maps the names :func:`~gridbridge.navigate` accepts
-to the classes:
+built only when asked for. :func:`~gridbridge.navigate` runs an agent with :meth:`Agent.run`,
+the sense -> plan -> move loop over a :class:`~gridbridge.replanning.robot.Robot`: in Python
+by default, compiled whole for D* Lite and A* (whose steps cost about as little as a Python
+round trip). :data:`AGENTS` maps the names :func:`~gridbridge.navigate` accepts to the
+classes:
 
 * ``"dstar_lite"``: :class:`DStarLiteAgent`, :class:`~gridbridge.DStarLite` repairing its
   search after each change;
@@ -32,6 +35,7 @@ AgentStep(next_cell=(0, 2), expanded=0, updated=0, replanned=False)
 
 from __future__ import annotations
 
+import time
 from typing import Any, ClassVar
 
 import numba as nb
@@ -40,9 +44,11 @@ import numpy as np
 from gridbridge.grid import OccupancyGrid
 from gridbridge.moves import MovementRule, MoveTable, block_cells, flat_to_cells, refresh_masks
 from gridbridge.planners.best_first import best_first
+from gridbridge.replanning.clock import monotonic_ns
 from gridbridge.replanning.dstar_lite import AgentStep, DStarLite
+from gridbridge.replanning.robot import CELL, CONTINUE, Robot, halt, log_step, move, sense
 from gridbridge.replanning.rtaa_star import RTAAStar
-from polyplan.core import SOLVED_CODE
+from polyplan.core import NO_PATH_CODE, SOLVED_CODE
 from polyplan.kernels.paths import trace_parents
 
 __all__ = ["Agent", "DStarLiteAgent", "AStarAgent", "BackwardAStarAgent", "RTAAAgent",
@@ -70,6 +76,31 @@ class Agent:
     """
 
     name: ClassVar[str] = ""
+
+    def run(self, robot: Robot, stop: int) -> int:
+        """Drive the robot (:mod:`~gridbridge.replanning.robot`) from step
+        ``robot.state[T]`` until step ``stop``, the goal or no path: sense, :meth:`update`,
+        :meth:`plan` (these two timed), log, move. Returns the code of
+        :func:`~gridbridge.replanning.robot.halt` that ended the loop, or ``NO_PATH_CODE``.
+
+        This loop runs in Python, a few microseconds per step; an agent whose planning step
+        costs about as little runs the same loop compiled instead.
+        """
+        cols = robot.truth.shape[1]
+        while True:
+            code = halt(robot, stop)
+            if code != CONTINUE:
+                return code
+            n = sense(robot)
+            cells, flags = robot.sensed_cells[:n].copy(), robot.sensed_flags[:n].copy()
+            t0 = time.perf_counter_ns()
+            if n:
+                self.update(cells, flags)
+            nxt, expanded, updated, replanned = self.plan(divmod(int(robot.state[CELL]), cols))
+            log_step(robot, n, expanded, updated, replanned, time.perf_counter_ns() - t0)
+            if nxt is None:
+                return NO_PATH_CODE
+            move(robot, nxt[0] * cols + nxt[1])
 
     def update(self, cells: np.ndarray, blocked: np.ndarray) -> None:
         """Sensing changed the robot's map: ``cells`` (N, 2) are now ``blocked`` (N,)."""
@@ -107,6 +138,11 @@ class DStarLiteAgent(Agent):
                                  corner_cutting=rule.corner_cutting)
         self.cells = _NO_CELLS
         self.blocked = _NO_FLAGS
+
+    def run(self, robot: Robot, stop: int) -> int:
+        # The whole loop in one compiled call: a step that finds nothing new costs well
+        # under a microsecond there, and a Python round trip per step several.
+        return self.planner.drive(robot, stop)
 
     def update(self, cells: np.ndarray, blocked: np.ndarray) -> None:
         # Handed to the next step(), which writes them in the same compiled call.
@@ -156,6 +192,78 @@ def _path_ok(masks, offsets, path, i0):
     return True
 
 
+_NO_ROUTE = np.empty(0, np.int64)
+
+
+@nb.njit(cache=True)
+def _astar_plan(masks, blocked, offsets, drs, dcs, costs, hmode, goal, backward, route, i,
+                dirty, u):
+    """One planning step of :class:`AStarAgent` at flat cell ``u``: keep the current
+    ``route`` (flat cells; empty when there is none) while it stays free, else search anew.
+
+    Returns ``(next, expanded, searched, route, i, g, closed)``: the next cell (-1 when the
+    goal is unreachable), the robot's index ``i`` on the route, and the ``g`` values and
+    closed cells of the search (empty when none ran).
+    """
+    cols = blocked.shape[1]
+    if route.shape[0] > 0:
+        # The robot took the step it was given (or bumped and stayed).
+        if i + 1 < route.shape[0] and route[i + 1] == u:
+            i += 1
+        if route[i] == u and (not dirty or _path_ok(masks, offsets, route, i)):
+            return (route[min(i + 1, route.shape[0] - 1)], 0, False, route, i,
+                    np.empty(0), _NO_ROUTE)
+    gr = goal // cols
+    if blocked[gr, goal - gr * cols]:
+        return -1, 0, True, _NO_ROUTE, 0, np.empty(0), _NO_ROUTE
+    # Steps are allowed both ways, so a search from the goal gives the robot's path by
+    # following the parents from the robot.
+    src, dst = (goal, u) if backward else (u, goal)
+    code, g, parent, order, n_exp, _ = best_first(masks, cols, src, dst, offsets, drs, dcs,
+                                                  costs, hmode, -1)
+    if code != SOLVED_CODE:
+        return -1, n_exp, True, _NO_ROUTE, 0, g, order[:n_exp]
+    route = trace_parents(parent, dst)
+    if backward:
+        route = route[::-1].copy()
+    return route[min(1, route.shape[0] - 1)], n_exp, True, route, 0, g, order[:n_exp]
+
+
+@nb.njit(cache=True)
+def _astar_drive(masks, blocked, offsets, drs, dcs, costs, hmode, corner_cutting, goal,
+                 backward, route, i, dirty, robot, stop):
+    """The loop of :meth:`AStarAgent.run`; returns ``(code, route, i, dirty, searched, g,
+    closed)``, the last three of the last search."""
+    searched = False
+    g_last = np.empty(0)
+    closed_last = _NO_ROUTE
+    code = CONTINUE
+    while True:
+        code = halt(robot, stop)
+        if code != CONTINUE:
+            break
+        n = sense(robot)
+        t0 = monotonic_ns()
+        if n > 0:
+            _write_cells(masks, blocked, robot.sensed_cells[:n], robot.sensed_flags[:n], drs,
+                         dcs, corner_cutting)
+            dirty = True
+        nxt, expanded, did, route, i, g, closed = _astar_plan(
+            masks, blocked, offsets, drs, dcs, costs, hmode, goal, backward, route, i, dirty,
+            robot.state[CELL])
+        dirty = False
+        log_step(robot, n, expanded, 0, did, monotonic_ns() - t0)
+        if did:
+            searched = True
+            g_last = g
+            closed_last = closed
+        if nxt < 0:
+            code = NO_PATH_CODE
+            break
+        move(robot, nxt)
+    return code, route, i, dirty, searched, g_last, closed_last
+
+
 class AStarAgent(Agent):
     """Repeated A* from scratch on the known map, run only when the current path is blocked
     (or at the start). The path is checked only after the map changed (an unchanged map
@@ -178,6 +286,20 @@ class AStarAgent(Agent):
         self.dirty = True
         self.last = (np.empty(0), np.empty(0, np.int64))
 
+    def run(self, robot: Robot, stop: int) -> int:
+        # The whole loop in one compiled call, as for D* Lite, so that the two differ by
+        # their searches and not by the Python around them.
+        moves = self.moves
+        route = self.route if self.route is not None else _NO_ROUTE
+        code, route, self.i, self.dirty, searched, g, closed = _astar_drive(
+            moves.masks, self.blocked, moves.offsets, moves.drs, moves.dcs, moves.costs,
+            moves.rule.heuristic_code, moves.rule.corner_cutting, self.goal, self.backward,
+            route, self.i, self.dirty, robot, stop)
+        self.route = route if len(route) else None
+        if searched:
+            self.last = (g, closed)  # the values field is built only when drawn
+        return int(code)
+
     def update(self, cells: np.ndarray, blocked: np.ndarray) -> None:
         moves = self.moves
         _write_cells(moves.masks, self.blocked, cells, blocked, moves.drs, moves.dcs,
@@ -185,39 +307,18 @@ class AStarAgent(Agent):
         self.dirty = True
 
     def plan(self, cell: tuple[int, int]) -> AgentStep:
-        u = cell[0] * self.cols + cell[1]
-        route = self.route
         moves = self.moves
-        if route is not None:
-            # The robot took the step it was given (or bumped and stayed).
-            if self.i + 1 < len(route) and route[self.i + 1] == u:
-                self.i += 1
-            if route[self.i] == u and (not self.dirty
-                                       or _path_ok(moves.masks, moves.offsets, route, self.i)):
-                self.dirty = False
-                return AgentStep(self._next(), 0, 0, False)
+        route = self.route if self.route is not None else _NO_ROUTE
+        nxt, n_exp, searched, route, self.i, g, closed = _astar_plan(
+            moves.masks, self.blocked, moves.offsets, moves.drs, moves.dcs, moves.costs,
+            moves.rule.heuristic_code, self.goal, self.backward, route, self.i, self.dirty,
+            cell[0] * self.cols + cell[1])
         self.dirty = False
-        if self.blocked[divmod(self.goal, self.cols)]:
-            self.route = None
-            return AgentStep(None, 0, 0, True)
-        # Steps are allowed both ways, so a search from the goal gives the robot's path by
-        # following the parents from the robot.
-        src, dst = (self.goal, u) if self.backward else (u, self.goal)
-        code, g, parent, order, n_exp, _ = best_first(
-            moves.masks, self.cols, src, dst, moves.offsets, moves.drs, moves.dcs, moves.costs,
-            moves.rule.heuristic_code, -1)
-        self.last = (g, order[:n_exp])  # the values field is built only when drawn
-        if code != SOLVED_CODE:
-            self.route = None
-            return AgentStep(None, int(n_exp), 0, True)
-        self.route = trace_parents(parent, dst)
-        if self.backward:
-            self.route = self.route[::-1].copy()
-        self.i = 0
-        return AgentStep(self._next(), int(n_exp), 0, True)
-
-    def _next(self) -> tuple[int, int]:
-        return divmod(int(self.route[min(self.i + 1, len(self.route) - 1)]), self.cols)
+        self.route = route if len(route) else None
+        if searched:
+            self.last = (g, closed)
+        return AgentStep(None if nxt < 0 else divmod(int(nxt), self.cols), int(n_exp), 0,
+                         bool(searched))
 
     def path(self) -> np.ndarray:
         return flat_to_cells(self.route[self.i:], self.cols)

@@ -11,12 +11,21 @@ from __future__ import annotations
 
 from typing import Any, ClassVar, NamedTuple
 
+import numba as nb
 import numpy as np
 
 from gridbridge.grid import OccupancyGrid
 from gridbridge.moves import flat_to_cells
 from gridbridge.planners.base import GridPlanResult
-from gridbridge.replanning.incremental import IncrementalPlanner, agent_step, extract_path
+from gridbridge.replanning.clock import monotonic_ns
+from gridbridge.replanning.incremental import (
+    IncrementalPlanner,
+    agent_step,
+    extract_path,
+    main_step,
+)
+from gridbridge.replanning.robot import CELL, CONTINUE, Robot, T, halt, log_step, move, sense
+from polyplan.core import NO_PATH_CODE
 from polyplan.errors import InvalidQueryError
 
 __all__ = ["DStarLite", "AgentStep"]
@@ -45,10 +54,11 @@ class DStarLite(IncrementalPlanner):
     queue between calls, so unlike the other grid planners it is stateful: do not share one
     between agents.
 
-    Two ways to drive it: :meth:`update_cells` / :meth:`move_to` / :meth:`replan`, which
-    validate their input and return full results, or :meth:`step`, one compiled call per
-    step of a navigation loop (sensed cells in, next cell out; what
-    :func:`gridbridge.navigate` uses), with :meth:`path_cells`, :attr:`g_values` and
+    Three ways to drive it: :meth:`update_cells` / :meth:`move_to` / :meth:`replan`, which
+    validate their input and return full results; :meth:`step`, one compiled call per
+    step of a navigation loop (sensed cells in, next cell out); or :meth:`drive`, the
+    whole sense -> plan -> move loop of a simulated robot in one compiled call (what
+    :func:`gridbridge.navigate` uses); then :meth:`path_cells`, :attr:`g_values` and
     :attr:`rhs_values` to look at the plan.
 
     It is not in :data:`gridbridge.PLANNERS`: its constructor needs the goal, while
@@ -255,6 +265,30 @@ class DStarLite(IncrementalPlanner):
         self._expected = nxt
         return AgentStep(divmod(nxt, self._cols), expanded, updated, replanned)
 
+    def drive(self, robot: Robot, stop: int) -> int:
+        """Run the robot's sense -> plan -> move loop (:mod:`~gridbridge.replanning.robot`)
+        with this planner, as :meth:`step` would step by step, in one compiled call, from
+        step ``robot.state[T]`` until step ``stop``, the goal or no path.
+
+        The robot's map must be the planner's, and its cell free on it (the start cell on
+        the first call, which starts the search). Returns the code of :func:`halt` that
+        ended the loop, or ``NO_PATH_CODE``.
+        """
+        if not self._ready:
+            self._start_search(self._goal, int(robot.state[CELL]))
+            self._expected = -1
+        first = int(robot.state[T])
+        (self._heap, self._size, self._target, self._km, self._expected, agent, code) = _drive(
+            self._st, self._heap, self._size, self._source, self._target, self._km,
+            self._expected, robot, stop)
+        if agent >= 0:  # the cell of the last plan, which path_cells starts from
+            self._agent = int(agent)
+            self._position = None
+            if self._pending_updated:
+                robot.updated[first] += self._pending_updated
+                self._pending_updated = self._pending_pushed = 0
+        return int(code)
+
     def path_cells(self) -> np.ndarray:
         """The agent's current plan as ``(row, col)`` cells, agent first (empty when the
         goal is unreachable): the greedy descent of ``g`` that :meth:`step` follows, valid
@@ -281,3 +315,29 @@ class DStarLite(IncrementalPlanner):
             raise InvalidQueryError(f"goal {goal!r} is not in this planner's goal cell "
                                     f"{self.goal_cell}; build a new DStarLite for it")
         return self.plan(start)
+
+
+@nb.njit(cache=True)
+def _drive(st, heap, size, source, target, km, expected, robot, stop):
+    """The loop of :meth:`DStarLite.drive`; returns ``(heap, size, target, km, expected,
+    agent, code)``, ``agent`` the cell of the last plan (-1 when none was made)."""
+    code = CONTINUE
+    agent = -1
+    while True:
+        code = halt(robot, stop)
+        if code != CONTINUE:
+            break
+        n = sense(robot)
+        agent = robot.state[CELL]
+        t0 = monotonic_ns()
+        heap, size, target, km, nxt, expanded, updated, _, replanned = main_step(
+            st, robot.sensed_cells[:n], robot.sensed_flags[:n], heap, size, source, target,
+            km, agent, expected)
+        log_step(robot, n, expanded, updated, replanned, monotonic_ns() - t0)
+        if nxt < 0:
+            expected = -1
+            code = NO_PATH_CODE
+            break
+        expected = nxt
+        move(robot, nxt)
+    return heap, size, target, km, expected, agent, code

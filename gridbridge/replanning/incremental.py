@@ -27,9 +27,9 @@ cell's recorded key (NaN for a cell that has no live entry), so a cell is never 
 inside the heap; a changed key pushes a fresh entry and the old one is dropped when it
 reaches the top. :func:`compute_shortest_path` (ComputeShortestPath),
 :func:`update_cells_kernel` (the edge-cost updates of changed cells), :func:`extract_path`
-and :func:`agent_step` (one step of the paper's main loop, for :func:`gridbridge.navigate`)
-run entirely in numba over the flat arrays of a :class:`SearchArrays`;
-:class:`IncrementalPlanner` keeps them between calls.
+and :func:`main_step` (one step of the paper's main loop, for :func:`gridbridge.navigate`;
+:func:`agent_step` calls it from Python) run entirely in numba over the flat arrays of a
+:class:`SearchArrays`; :class:`IncrementalPlanner` keeps them between calls.
 
 Edge costs. Cell ``u`` has a traversal cost ``cost[u] >= 1`` (1 on a plain occupancy grid,
 ``inf`` when blocked). The step from ``u`` to a neighbour ``v`` costs
@@ -85,7 +85,8 @@ from polyplan.errors import InvalidQueryError
 from polyplan.kernels.heap import heap_new, heap_pop, heap_push, heap_room, heap_top
 
 __all__ = ["IncrementalPlanner", "SearchArrays", "HEURISTICS", "new_search", "start_search",
-           "compute_shortest_path", "update_cells_kernel", "extract_path", "agent_step"]
+           "compute_shortest_path", "update_cells_kernel", "extract_path", "agent_step",
+           "main_step"]
 
 #: The ``heuristic`` option of the planners and its kernel code.
 HEURISTICS = {"octile": H_OCTILE, "manhattan": H_MANHATTAN, "zero": H_ZERO}
@@ -388,12 +389,16 @@ def extract_path(st, source, target):
 
 @nb.njit(cache=True)
 def agent_step(arrays, cells, flags, heap, size, source, target, km, agent, expected):
-    """One step of the D* Lite main loop for an agent at flat cell ``agent``.
+    """:func:`main_step` for a call from Python, with the search's :class:`SearchArrays` as
+    a plain tuple ``arrays`` (``tuple(st)``): numba checks the types of a plain tuple
+    argument in half the time of a NamedTuple's, about 1.3 microseconds less per call."""
+    return main_step(SearchArrays(*arrays), cells, flags, heap, size, source, target, km,
+                     agent, expected)
 
-    ``arrays`` is the search's :class:`SearchArrays` as a plain tuple (``tuple(st)``): a
-    navigation calls this once per step, and numba checks the types of a plain tuple
-    argument in half the time of a NamedTuple's, about 1.3 microseconds less per step (5 to
-    10 % of the planning time of a navigation on open ground).
+
+@nb.njit(cache=True)
+def main_step(st, cells, flags, heap, size, source, target, km, agent, expected):
+    """One step of the D* Lite main loop for an agent at flat cell ``agent``.
 
     Writes the sensed cells (``cells`` (N, 2) ``(row, col)``, ``flags`` (N,) bool: blocked; a
     freed cell gets its ``base`` cost) and, when a cost changed or the agent is not where
@@ -405,7 +410,6 @@ def agent_step(arrays, cells, flags, heap, size, source, target, km, agent, expe
     ``next`` is -1 when the goal is unreachable, -2 when a cell is outside the grid, and
     ``agent`` itself at the goal.
     """
-    st = SearchArrays(*arrays)
     cost, blocked = st.cost, st.blocked
     rows, cols = blocked.shape
     changed = np.empty(cells.shape[0], np.int64)

@@ -33,10 +33,21 @@ from typing import Any
 import numpy as np
 
 from gridbridge.grid import OccupancyGrid
-from gridbridge.moves import MovementRule
+from gridbridge.moves import MovementRule, flat_to_cells
 from gridbridge.planners.base import check_grid
 from gridbridge.replanning.agents import AGENTS
-from polyplan.core import Status, check_choice, check_flag, check_int, check_number, option_error
+from gridbridge.replanning.clock import HAVE_CLOCK
+from gridbridge.replanning.robot import CELL, MOVES, PAUSED, Robot, T, sensor_offsets
+from polyplan.core import (
+    BUDGET_CODE,
+    NO_PATH_CODE,
+    Status,
+    check_choice,
+    check_flag,
+    check_int,
+    check_number,
+    option_error,
+)
 
 __all__ = ["navigate", "Navigation", "MapChange", "Frame", "FrameLog", "NAV_PLANNERS"]
 
@@ -254,14 +265,6 @@ class Navigation:
 
 # -- the loop -----------------------------------------------------------------------------------
 
-def _sensor_offsets(radius: float, resolution: float) -> np.ndarray:
-    k = int(math.floor(radius / resolution + 1e-9))
-    off = np.arange(-k, k + 1)
-    dr, dc = np.meshgrid(off, off, indexing="ij")
-    keep = np.hypot(dr, dc) * resolution <= radius + 1e-9
-    return np.column_stack([dr[keep], dc[keep]]).astype(np.int64)
-
-
 def _check_changes(changes: Iterable[Any] | None, shape: tuple[int, int]
                    ) -> dict[int, list[tuple[np.ndarray, bool | None]]]:
     """The scripted changes by step: ``{step: [(cells (N, 2), blocked or None), ...]}``."""
@@ -294,18 +297,21 @@ _WARM: set[tuple[str, int, bool, int]] = set()
 
 
 def _warm_up(planner: str, rule: MovementRule, lookahead: int) -> float:
-    """Plan, sense a change and replan once on a tiny grid, so that no timed step of a run
-    compiles a kernel (numba compiles per process, on first call); returns the seconds it
-    took, 0 when already warm."""
+    """Run the loop on a tiny grid where the robot plans, then sees a wall across its path
+    and replans, so that no timed step of a run compiles a kernel (numba compiles per
+    process, on first call); returns the seconds it took, 0 when already warm."""
     key = (planner, rule.connectivity, rule.corner_cutting, lookahead)
     if key in _WARM:
         return 0.0
     t0 = time.perf_counter()
-    tiny = OccupancyGrid(np.zeros((4, 4), bool))
-    agent = AGENTS[planner](tiny, (3.5, 3.5), rule, lookahead=lookahead)
-    agent.plan((0, 0))
-    agent.update(np.array([[1, 1]], np.int64), np.array([True]))
-    agent.plan((0, 0))
+    truth = np.zeros((4, 4), bool)
+    truth[2, 2] = True
+    agent = AGENTS[planner](OccupancyGrid(np.zeros((4, 4), bool)), (3.5, 3.5), rule,
+                            lookahead=lookahead)
+    robot = Robot.new(truth, np.zeros((4, 4), bool), sensor_offsets(1.5, 1.0), start=0,
+                      goal=15, corner_cutting=rule.corner_cutting, capacity=1)
+    agent.run(robot, 1)
+    agent.run(robot.grown().grown(), 4)
     _WARM.add(key)
     return time.perf_counter() - t0
 
@@ -407,73 +413,61 @@ def navigate(true_grid: OccupancyGrid, start: Any, goal: Any, *,
     known_grid.check_point(goal, "goal")
     compile_s = _warm_up(planner, rule, lookahead)
     agent = AGENTS[planner](known_grid, goal, rule, lookahead=lookahead)
-    offsets = _sensor_offsets(sensor_radius, res)
-    block3 = _sensor_offsets(1.5, 1.0)
-    rows, cols = shape
-
-    def sense(cell, offs):
-        c = offs + np.asarray(cell, np.int64)
-        c = c[(c[:, 0] >= 0) & (c[:, 0] < rows) & (c[:, 1] >= 0) & (c[:, 1] < cols)]
-        diff = c[kb[c[:, 0], c[:, 1]] != truth[c[:, 0], c[:, 1]]]
-        if len(diff):
-            vals = truth[diff[:, 0], diff[:, 1]]
-            kb[diff[:, 0], diff[:, 1]] = vals
-            return diff, vals
-        return diff, np.empty(0, bool)
-
-    pos = s_cell
-    cells = [pos]
-    expanded: list[int] = []
-    updated: list[int] = []
-    times: list[float] = []
-    replanned: list[bool] = []
-    sensed: list[int] = []
+    cols = shape[1]
+    robot = Robot.new(truth, kb, sensor_offsets(sensor_radius, res),
+                      start=s_cell[0] * cols + s_cell[1], goal=g_cell[0] * cols + g_cell[1],
+                      corner_cutting=rule.corner_cutting, capacity=min(max_steps, 1024))
     frames = FrameLog()
-    status = Status.BUDGET_EXHAUSTED
-    pending: tuple[np.ndarray, np.ndarray] | None = None
-    for t in range(max_steps + 1):
-        if pos == g_cell:
-            status = Status.SOLVED
+    # The loop runs in stretches between the steps at which the world changes (one step at
+    # a time when recording frames, or where no compiled clock times the steps).
+    change_steps = sorted(schedule)
+    by_step = record or not HAVE_CLOCK
+    applied = -1
+    while True:
+        t = int(robot.state[T])
+        if t > applied:
+            _apply_changes(truth, initial, schedule.get(t, ()),
+                           divmod(int(robot.state[CELL]), cols))
+            applied = t
+        if t >= max_steps and robot.state[CELL] != robot.goal:
+            code = BUDGET_CODE
             break
-        if t == max_steps:
-            break
-        for ch_cells, flag in schedule.get(t, ()):
-            r, c = ch_cells[:, 0], ch_cells[:, 1]
-            if flag is None:
-                truth[r, c] = initial[r, c]
-            elif flag:  # never on the robot's own cell
-                keep = ~((r == pos[0]) & (c == pos[1]))
-                truth[r[keep], c[keep]] = True
-            else:
-                truth[r, c] = False
-        diff, vals = sense(pos, offsets)
-        if pending is not None:  # a bump's 3x3 block
-            diff, vals = np.vstack([diff, pending[0]]), np.concatenate([vals, pending[1]])
-            pending = None
+        if t >= robot.capacity:
+            robot = robot.grown()
+        stop = next((k for k in change_steps if k > t), max_steps)
+        if by_step:
+            stop = t + 1
+        cell, moves = divmod(int(robot.state[CELL]), cols), int(robot.state[MOVES])
         t0 = time.perf_counter()
-        if len(diff):
-            agent.update(diff, vals)
-        nxt, n_exp, n_upd, did = agent.plan(pos)
-        times.append(time.perf_counter() - t0)
-        expanded.append(n_exp)
-        updated.append(n_upd)
-        replanned.append(did)
-        sensed.append(len(diff))
-        if record:
-            frames.append(pos, kb, agent.values(),
-                          _NO_CELLS if nxt is None else agent.path(), agent.rhs(),
-                          len(cells) - 1)
-        if nxt is None:
-            status = Status.NO_PATH
+        code = agent.run(robot, stop)
+        if not HAVE_CLOCK and robot.state[T] > t:
+            robot.seconds[t] = time.perf_counter() - t0
+        if record and robot.state[T] > t:
+            frames.append(cell, kb, agent.values(),
+                          _NO_CELLS if code == NO_PATH_CODE else agent.path(), agent.rhs(),
+                          moves)
+        if code != PAUSED:
             break
-        if not rule.allows(truth, pos, nxt):
-            pending = sense(pos, block3)
-            continue
-        pos = nxt
-        cells.append(pos)
-    cell_arr = np.array(cells, np.int64).reshape(-1, 2)
-    return Navigation(status, planner, cell_arr, true_grid.cell_to_world(cell_arr),
-                      np.array(expanded, np.int64), np.array(updated, np.int64),
-                      np.array(times, float), np.array(replanned, bool),
-                      np.array(sensed, np.int64), true_grid.with_blocked(kb), frames,
-                      compile_s)
+    steps, moves = int(robot.state[T]), int(robot.state[MOVES])
+    cell_arr = flat_to_cells(robot.cells[:moves + 1], cols)
+    return Navigation(Status.from_code(code), planner, cell_arr,
+                      true_grid.cell_to_world(cell_arr), robot.expanded[:steps].copy(),
+                      robot.updated[:steps].copy(), robot.seconds[:steps].copy(),
+                      robot.replanned[:steps].copy(), robot.sensed[:steps].copy(),
+                      true_grid.with_blocked(kb), frames, compile_s)
+
+
+def _apply_changes(truth: np.ndarray, initial: np.ndarray,
+                   changes: Iterable[tuple[np.ndarray, bool | None]],
+                   robot: tuple[int, int]) -> None:
+    """Write the scripted changes of one step into the true world (never blocking the
+    robot's cell)."""
+    for cells, flag in changes:
+        r, c = cells[:, 0], cells[:, 1]
+        if flag is None:
+            truth[r, c] = initial[r, c]
+        elif flag:
+            keep = ~((r == robot[0]) & (c == robot[1]))
+            truth[r[keep], c[keep]] = True
+        else:
+            truth[r, c] = False
