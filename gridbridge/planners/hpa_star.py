@@ -11,9 +11,11 @@ joined by *intra* edges whose costs are their exact shortest distances inside th
 under the same movement rule as everything else (:class:`~gridbridge.moves.MovementRule`:
 octile steps, no corner cutting by default). The in-cluster distances come from the compiled
 Dijkstra of :func:`gridbridge.planners.best_first.best_first`, run on the cluster's own move
-table (a step that would leave the cluster is not in it). An intra edge that runs through
-another node of its cluster at no extra cost is left out (the two shorter edges carry the
-same distance), which on open ground removes most of them.
+table (a step that would leave the cluster is not in it); the build keeps the shortest path
+behind each distance too (local cells, int32), so that a query refines an intra edge by
+copying it instead of searching again. An intra edge that runs through another node of its
+cluster at no extra cost is left out (the two shorter edges carry the same distance), which
+on open ground removes most of them.
 
 Diagonal steps across cluster corners: at every point where four clusters meet, the two
 diagonal steps between diagonally opposite clusters are inter edges of cost sqrt(2) too,
@@ -34,25 +36,30 @@ the abstract graph's CSR arrays, which are never copied or changed. Then:
    the same search with the Euclidean distance, a weaker bound here: on the four 512 x 512
    Moving AI maps it expanded up to 1.6 times as many abstract nodes and took 1.8 to 2.3
    times as long, overlay construction not counted.)
-2. refinement: each intra edge of the abstract path becomes the A* path between its two cells
-   inside their cluster (of exactly the edge's cost), each inter edge its single step;
-3. smoothing (``smooth=True``): from each anchor cell of the path, the farthest later path
-   cell in line of sight (:func:`gridbridge.line_of_sight.los_free`, with the rule's corner
-   policy; the scan stops at the first hidden cell) is joined by the cells of the straight
-   segment between them: its supercover, whose pairs of orthogonal steps are merged into
-   diagonal steps wherever the rule allows. The shortcut is taken when it costs no more than
-   the stretch of path it replaces, so smoothing never makes a path longer.
+2. refinement: each intra edge of the abstract path becomes the path stored for it by the
+   build (of exactly the edge's cost), an edge from the start or to the goal the A* path
+   inside their cluster, each inter edge its single step;
+3. smoothing (``smooth=True``): from each anchor cell of the path, a far later path cell
+   that a *shortest grid path* reaches, one as short as the rule's grid distance between
+   the two cells (octile, or Manhattan under 4-connectivity), replaces the stretch between
+   them (:func:`_shortest_cells` finds such a path, if one is free, in one pass over the
+   parallelogram of cells that such paths can visit; the candidates are found by doubling
+   the distance along the path, then bisecting). No path between the two cells is
+   shorter, so smoothing never makes a path longer. On maps of random clutter this finds
+   far longer shortcuts than straight segments in line of sight, the old rule: a free
+   staircase of straight and diagonal steps exists far more often than a free straight
+   line (clusters of 16 on the long scenarios of random512-10-0: 1.3 % above the optimum
+   on average, against 1.7 % with line-of-sight shortcuts).
 
 Smoothing therefore keeps HPA* an ordinary grid planner: the smoothed path is a chain of cell
 steps the movement rule allows, and its ``cost`` is the sum of those steps, comparable with
-A*'s and never below it. It is not an any-angle path (Theta* returns those): straight
-segments are rasterised into cell moves.
+A*'s and never below it. It is not an any-angle path (Theta* returns those).
 
 HPA* is not optimal: the abstract path must cross every border at a transition, so it drags
-towards the entrances, the more so the larger the clusters (and on maps of random clutter,
-where entrances are short and many). ``stats.extra["unsmoothed_cost"]`` is the refined
-path's cost before smoothing (the abstract path's cost), so one query gives both ratios to
-the optimum.
+towards the entrances at every border it crosses, the more often the smaller the clusters
+(and the more on maps of random clutter, where entrances are short and many).
+``stats.extra["unsmoothed_cost"]`` is the refined path's cost before smoothing (the
+abstract path's cost), so one query gives both ratios to the optimum.
 
 Map edits: :meth:`HPAStar.update_cells` re-runs the entrance scan of the borders and corners
 around the edited cells' clusters and the in-cluster searches of the clusters whose cells or
@@ -85,8 +92,9 @@ import numba as nb
 import numpy as np
 
 from gridbridge.grid import OccupancyGrid
-from gridbridge.line_of_sight import los_free, supercover_cells
 from gridbridge.moves import (
+    H_MANHATTAN,
+    H_OCTILE,
     H_ZERO,
     SQRT2,
     flat_to_cells,
@@ -353,7 +361,14 @@ def _step_cost(u, v, cols):
 def _cluster_distances(shape, size, table, start, clusters, nodes, nptr, drs, dcs, costs):
     """Per cluster of ``clusters``, the in-cluster distances (cells) between its nodes
     ``nodes[nptr[i]:nptr[i + 1]]``, row-major m x m in ``dist[dptr[i]:dptr[i + 1]]`` (inf
-    where the cluster does not join them). Also the number of cells expanded."""
+    where the cluster does not join them), and the shortest paths behind them.
+
+    The paths of cluster ``i`` are one int32 block ``paths[pptr[i]:pptr[i + 1]]``: a header
+    of ``m (m - 1) / 2 + 1`` offsets, one per pair ``a < b`` of its nodes in row-major
+    order (see :func:`_pair_index`), then the paths, each from node ``a`` to node ``b``
+    (both included; empty where the cluster does not join them) as local cells
+    ``row * width + col`` of the cluster's box, ``header[p]:header[p + 1]`` counted from
+    the end of the header. Also returns the number of cells expanded."""
     rows, cols = shape
     n_c = (cols + size - 1) // size
     dptr = np.zeros(clusters.shape[0] + 1, np.int64)
@@ -361,11 +376,23 @@ def _cluster_distances(shape, size, table, start, clusters, nodes, nptr, drs, dc
         m = nptr[i + 1] - nptr[i]
         dptr[i + 1] = dptr[i] + m * m
     dist = np.empty(dptr[-1], np.float64)
+    pptr = np.zeros(clusters.shape[0] + 1, np.int64)
+    paths = np.empty(1024, np.int32)
+    used = 0
     work = 0
     for i in range(clusters.shape[0]):
         lo = nptr[i]
         m = nptr[i + 1] - lo
+        head = used
+        n_pairs = m * (m - 1) // 2
+        if used + n_pairs + 1 > paths.shape[0]:
+            grown = np.empty(2 * (used + n_pairs + 1), np.int32)
+            grown[:used] = paths[:used]
+            paths = grown
+        used += n_pairs + 1
+        paths[head] = 0
         if m == 0:
+            pptr[i + 1] = used
             continue
         k = clusters[i]
         r0, c0, _, width = _box(k, size, n_c, rows, cols)
@@ -374,16 +401,36 @@ def _cluster_distances(shape, size, table, start, clusters, nodes, nptr, drs, dc
         base = dptr[i]
         for a in range(m):
             dist[base + a * m + a] = 0.0
+        p = 0
         for a in range(m - 1):
             src = _local(nodes[lo + a], cols, r0, c0, width)
-            _, g, _, _, expanded, _ = grid_best_first(masks, width, src, -1, offsets, drs, dcs,
-                                                      costs, H_ZERO, -1)
+            _, g, parent, _, expanded, _ = grid_best_first(masks, width, src, -1, offsets, drs,
+                                                           dcs, costs, H_ZERO, -1)
             work += expanded
             for b in range(a + 1, m):
-                d = g[_local(nodes[lo + b], cols, r0, c0, width)]
+                lb = _local(nodes[lo + b], cols, r0, c0, width)
+                d = g[lb]
                 dist[base + a * m + b] = d
                 dist[base + b * m + a] = d
-    return dist, dptr, work
+                if d < np.inf:
+                    loc = trace_parents(parent, lb)
+                    if used + loc.shape[0] > paths.shape[0]:
+                        grown = np.empty(2 * (used + loc.shape[0]), np.int32)
+                        grown[:used] = paths[:used]
+                        paths = grown
+                    paths[used:used + loc.shape[0]] = loc
+                    used += loc.shape[0]
+                p += 1
+                paths[head + p] = used - head - n_pairs - 1
+        pptr[i + 1] = used
+    return dist, dptr, paths[:used].copy(), pptr, work
+
+
+@nb.njit(cache=True, inline="always")
+def _pair_index(a, b, m):
+    """Position of the pair ``a < b`` among the ``m (m - 1) / 2`` pairs of ``m`` nodes, in
+    row-major order."""
+    return a * m - a * (a + 1) // 2 + b - a - 1
 
 
 @nb.njit(cache=True)
@@ -473,9 +520,9 @@ def _attach(shape, size, table, start, cell, other, nodes, drs, dcs, costs, max_
 
 
 @nb.njit(cache=True)
-def _abstract_search(indptr, indices, weights, node_cells, cols, s_ids, s_w, t_ids, t_w,
+def _abstract_search(indptr, indices, weights, node_r, node_c, s_ids, s_w, t_ids, t_w,
                      direct, tr, tc, hmode, max_exp):
-    """A* over the abstract graph (nodes at flat cells ``node_cells``) with the start (id
+    """A* over the abstract graph (nodes at cells ``(node_r, node_c)``) with the start (id
     ``n``) and goal (id ``n + 1``, at cell ``(tr, tc)``) attached:
     the start's edges go to ``s_ids`` at ``s_w``, the goal's come from ``t_ids`` at ``t_w``,
     and ``direct`` (inf: none) joins the two. The heuristic is the rule's grid distance to
@@ -487,7 +534,7 @@ def _abstract_search(indptr, indices, weights, node_cells, cols, s_ids, s_w, t_i
     code, g, parent, order, expansions, generated
         ``order[:expansions]`` are the closed ids in order; ``g`` is inf where unreached.
     """
-    n = node_cells.shape[0]
+    n = node_r.shape[0]
     g = np.full(n + 2, np.inf)
     parent = np.full(n + 2, -1, np.int64)
     closed = np.zeros(n + 2, np.bool_)
@@ -540,8 +587,7 @@ def _abstract_search(indptr, indices, weights, node_cells, cols, s_ids, s_w, t_i
                 parent[v] = u
                 h = 0.0
                 if v < n:
-                    r = node_cells[v] // cols
-                    h = heuristic(r, node_cells[v] - r * cols, tr, tc, hmode)
+                    h = heuristic(node_r[v], node_c[v], tr, tc, hmode)
                 heap = heap_room(heap, size)
                 size = heap_push(heap, size, gv + h, gv, v)
                 generated += 1
@@ -549,15 +595,99 @@ def _abstract_search(indptr, indices, weights, node_cells, cols, s_ids, s_w, t_i
 
 
 @nb.njit(cache=True)
-def _refine(shape, size, table, start, waypoints, drs, dcs, costs, hmode):
-    """The cell path through flat cells ``waypoints``: consecutive waypoints in one cluster
-    are joined by the A* path inside it, others are one step apart. Returns the flat cells
-    and the cells expanded."""
+def _shortest_cells(blocked, r0, c0, r1, c1, connectivity, corner_cutting, reach):
+    """Flat cells of a free path from cell ``(r0, c0)`` to cell ``(r1, c1)`` as short as the
+    rule's grid distance between them (octile, or Manhattan under 4-connectivity), or an
+    empty array when every such path is blocked.
+
+    Such a path uses two kinds of step only. Under 8-connectivity: the straight step along
+    the longer axis and the diagonal step towards the goal, so after ``t`` steps along the
+    longer axis the path is ``m`` cells off it for some ``m`` in a band that narrows towards
+    both ends (a parallelogram of cells); under 4-connectivity: the two straight steps
+    towards the goal, anywhere in the bounding box. One pass over that region, in order of
+    ``t``, marks the cells such a path reaches (a cell is reached from its predecessor
+    along either kind of step, when the rule allows the step), and the path is read back
+    from the goal cell. The work is the region's area, which is small for the nearly
+    straight or nearly diagonal stretches that smoothing meets. ``reach`` is scratch space
+    of at least ``(|r1 - r0| + 1) * (|c1 - c0| + 1)`` entries (every entry read is written
+    first, so it needs no clearing)."""
+    cols = blocked.shape[1]
+    sr = 1 if r1 >= r0 else -1
+    sc = 1 if c1 >= c0 else -1
+    a = abs(r1 - r0)
+    b = abs(c1 - c0)
+    # t counts steps along the major axis (mr, mc), m the offset along the minor (nr, nc);
+    # reach[t * w + m] says whether a shortest path reaches that cell.
+    if b >= a:
+        big, small, mr, mc, nr, nc = b, a, 0, sc, sr, 0
+    else:
+        big, small, mr, mc, nr, nc = a, b, sr, 0, 0, sc
+    w = small + 1
+    eight = connectivity == 8
+    reach[0] = True
+    prev_hi = 0
+    for t in range(big + 1):
+        if eight:
+            lo = max(0, small - (big - t))
+            hi = min(t, small)
+        else:
+            lo = 0
+            hi = small
+        found = t == 0
+        for m in range(lo, hi + 1):
+            if t == 0 and m == 0:
+                continue
+            r = r0 + t * mr + m * nr
+            c = c0 + t * mc + m * nc
+            ok = False
+            if not blocked[r, c]:
+                ok = t > 0 and m <= prev_hi and reach[(t - 1) * w + m]
+                if not ok and m > 0:
+                    if eight:
+                        ok = t > 0 and reach[(t - 1) * w + m - 1] and step_allowed(
+                            blocked, r - mr - nr, c - mc - nc, mr + nr, mc + nc,
+                            corner_cutting)
+                    else:
+                        ok = reach[t * w + m - 1]
+            reach[t * w + m] = ok
+            found = found or ok
+        if not found:
+            return np.empty(0, np.int64)
+        prev_hi = hi
+    if not reach[big * w + small]:
+        return np.empty(0, np.int64)
+    n = big + 1 + (0 if eight else small)
+    out = np.empty(n, np.int64)
+    t = big
+    m = small
+    for i in range(n - 1, -1, -1):
+        out[i] = (r0 + t * mr + m * nr) * cols + c0 + t * mc + m * nc
+        if i == 0:
+            break
+        if t > 0 and m <= (min(t - 1, small) if eight else small) and reach[(t - 1) * w + m]:
+            t -= 1
+        elif eight:
+            t -= 1
+            m -= 1
+        else:
+            m -= 1
+    return out
+
+
+@nb.njit(cache=True)
+def _refine(shape, size, table, start, ids, waypoints, nptr, paths, pptr, drs, dcs, costs,
+            hmode):
+    """The cell path through the abstract path ``ids`` (node ids; ``n`` and ``n + 1`` are
+    the start and the goal) at flat cells ``waypoints``: an intra edge becomes the path
+    the build stored for it (see :func:`_cluster_distances`), an edge from the start or to
+    the goal the A* path inside their cluster, an inter edge its single step. Returns the
+    flat cells and the cells expanded."""
     rows, cols = shape
     n_c = (cols + size - 1) // size
+    n = nptr[-1]
     out = np.empty(16, np.int64)
     out[0] = waypoints[0]
-    n = 1
+    used = 1
     work = 0
     for i in range(waypoints.shape[0] - 1):
         a = waypoints[i]
@@ -570,88 +700,51 @@ def _refine(shape, size, table, start, waypoints, drs, dcs, costs, hmode):
             piece[0] = b
         else:
             r0, c0, _, width = _box(k, size, n_c, rows, cols)
-            lb = _local(b, cols, r0, c0, width)
-            _, _, parent, _, expanded, _ = grid_best_first(
-                table[start[k]:start[k + 1]], width, _local(a, cols, r0, c0, width), lb,
-                drs * width + dcs, drs, dcs, costs, hmode, -1)
-            work += expanded
-            loc = trace_parents(parent, lb)
+            if ids[i] < n and ids[i + 1] < n:
+                m = nptr[k + 1] - nptr[k]
+                la = ids[i] - nptr[k]
+                lb = ids[i + 1] - nptr[k]
+                head = pptr[k]
+                p = _pair_index(min(la, lb), max(la, lb), m)
+                data = head + m * (m - 1) // 2 + 1
+                loc = paths[data + paths[head + p]:data + paths[head + p + 1]]
+                if la > lb:
+                    loc = loc[::-1]
+            else:
+                _, _, parent, _, expanded, _ = grid_best_first(
+                    table[start[k]:start[k + 1]], width, _local(a, cols, r0, c0, width),
+                    _local(b, cols, r0, c0, width), drs * width + dcs, drs, dcs, costs, hmode,
+                    -1)
+                work += expanded
+                loc = trace_parents(parent, _local(b, cols, r0, c0, width)).astype(np.int32)
             piece = np.empty(loc.shape[0] - 1, np.int64)
             for j in range(1, loc.shape[0]):
                 lr = loc[j] // width
                 piece[j - 1] = (r0 + lr) * cols + c0 + loc[j] - lr * width
-        if n + piece.shape[0] > out.shape[0]:
-            grown = np.empty(2 * (n + piece.shape[0]), np.int64)
-            grown[:n] = out[:n]
+        if used + piece.shape[0] > out.shape[0]:
+            grown = np.empty(2 * (used + piece.shape[0]), np.int64)
+            grown[:used] = out[:used]
             out = grown
-        out[n:n + piece.shape[0]] = piece
-        n += piece.shape[0]
-    return out[:n].copy(), work
-
-
-@nb.njit(cache=True)
-def _segment_cells(blocked, r0, c0, r1, c1, connectivity, corner_cutting):
-    """Flat cells of allowed steps along the straight segment between two cell centres that
-    see each other: the segment's supercover (4-connected, or diagonal through an exact
-    corner), with each pair of orthogonal steps merged into one diagonal where the rule
-    allows it (leftmost first, which merges the most pairs), and with a diagonal through a
-    corner split at a free side cell under 4-connectivity. Returns ``(cells, cost)``."""
-    cols = blocked.shape[1]
-    seq = supercover_cells(r0, c0, r1, c1, False)
-    n = seq.shape[0]
-    out = np.empty(2 * n, np.int64)
-    out[0] = r0 * cols + c0
-    m = 1
-    cost = 0.0
-    t = 0
-    while t < n - 1:
-        ar = seq[t, 0]
-        ac = seq[t, 1]
-        if connectivity == 8 and t + 2 < n:
-            dr = seq[t + 2, 0] - ar
-            dc = seq[t + 2, 1] - ac
-            mr = seq[t + 1, 0] - ar
-            mc = seq[t + 1, 1] - ac
-            if abs(dr) == 1 and abs(dc) == 1 and (mr == 0 or mc == 0) and step_allowed(
-                    blocked, ar, ac, dr, dc, corner_cutting):
-                out[m] = seq[t + 2, 0] * cols + seq[t + 2, 1]
-                m += 1
-                cost += SQRT2
-                t += 2
-                continue
-        br = seq[t + 1, 0]
-        bc = seq[t + 1, 1]
-        if br != ar and bc != ac:
-            if connectivity == 4:
-                # Line of sight passed the corner, so one side cell (both without corner
-                # cutting) is free.
-                if not blocked[br, ac]:
-                    out[m] = br * cols + ac
-                else:
-                    out[m] = ar * cols + bc
-                m += 1
-                cost += 1.0
-            else:
-                cost += SQRT2 - 1.0
-        out[m] = br * cols + bc
-        m += 1
-        cost += 1.0
-        t += 1
-    return out[:m].copy(), cost
+        out[used:used + piece.shape[0]] = piece
+        used += piece.shape[0]
+    return out[:used].copy(), work
 
 
 @nb.njit(cache=True)
 def _smooth(blocked, path, connectivity, corner_cutting):
-    """Shortcut a cell path (flat cells) along straight segments in line of sight; see the
-    module docstring. Returns ``(cells, cost, los_checks, shortcuts)``."""
+    """Shortcut a cell path (flat cells) by shortest grid paths; see the module docstring.
+    Returns ``(cells, cost, checks, shortcuts)``: ``checks`` counts the calls of
+    :func:`_shortest_cells`."""
     cols = blocked.shape[1]
     k = path.shape[0]
+    hmode = H_OCTILE if connectivity == 8 else H_MANHATTAN
     prefix = np.zeros(k, np.float64)
     for i in range(1, k):
         prefix[i] = prefix[i - 1] + _step_cost(path[i - 1], path[i], cols)
     out = np.empty(k + 16, np.int64)
     out[0] = path[0]
     n = 1
+    reach = np.empty(1024, np.bool_)
     cost = 0.0
     checks = 0
     shortcuts = 0
@@ -659,45 +752,61 @@ def _smooth(blocked, path, connectivity, corner_cutting):
     while i < k - 1:
         ri = path[i] // cols
         ci = path[i] - ri * cols
-        # The later path cells in sight, up to the first one hidden: scanning further finds
-        # a few more shortcuts on these paths (measured: ratios improve by < 0.1 %) for many
-        # more line-of-sight tests.
-        far = i + 1
-        while far + 1 < k:
-            rj = path[far + 1] // cols
-            checks += 1
-            if not los_free(blocked, ri, ci, rj, path[far + 1] - rj * cols, corner_cutting):
-                break
-            far += 1
-        # The farthest of them whose rasterised segment is no dearer than the stretch it
-        # replaces (a segment may cost more than the octile distance when a diagonal
-        # step along it is not allowed).
-        taken = False
-        for j in range(far, i + 1, -1):
+        # The farthest later path cell joined to this one by a shortest grid path: found by
+        # doubling the reach, then bisecting between the last success and the first
+        # failure (success is not monotone along the path, so this finds a far one, not
+        # always the farthest, with a logarithmic number of tests). Where the path itself
+        # is already that short, it is the shortest path, and no search is needed.
+        good = i + 1
+        own = True  # whether the path's own cells join i to good
+        cells = np.empty(0, np.int64)
+        bad = k
+        j = i + 2
+        while j < k or bad - good > 1:
+            if j >= k or j >= bad:
+                j = (good + bad) // 2
+                if j <= good:
+                    break
             rj = path[j] // cols
-            cells, c = _segment_cells(blocked, ri, ci, rj, path[j] - rj * cols, connectivity,
-                                      corner_cutting)
-            if c <= prefix[j] - prefix[i] + 1e-9:
-                if n + cells.shape[0] > out.shape[0]:
-                    grown = np.empty(2 * (n + cells.shape[0]), np.int64)
-                    grown[:n] = out[:n]
-                    out = grown
-                out[n:n + cells.shape[0] - 1] = cells[1:]
-                n += cells.shape[0] - 1
-                cost += c
-                shortcuts += 1
-                i = j
-                taken = True
-                break
-        if not taken:
-            if n == out.shape[0]:
-                grown = np.empty(2 * n, np.int64)
-                grown[:n] = out[:n]
-                out = grown
-            out[n] = path[i + 1]
-            n += 1
-            cost += prefix[i + 1] - prefix[i]
-            i += 1
+            cj = path[j] - rj * cols
+            d = heuristic(ri, ci, rj, cj, hmode)
+            if prefix[j] - prefix[i] <= d + 1e-9 * (1.0 + d):
+                ok = True
+                got_own = True
+                got = cells
+            else:
+                checks += 1
+                need = (abs(rj - ri) + 1) * (abs(cj - ci) + 1)
+                if need > reach.shape[0]:
+                    reach = np.empty(2 * need, np.bool_)
+                got = _shortest_cells(blocked, ri, ci, rj, cj, connectivity, corner_cutting,
+                                      reach)
+                ok = got.shape[0] > 0
+                got_own = False
+            if ok:
+                good = j
+                own = got_own
+                cells = got
+            else:
+                bad = j
+            if bad == k and j < k - 1:
+                j = min(k - 1, i + 2 * (j - i))  # still doubling
+            else:
+                j = k  # bisect from here on
+        if own:
+            cells = path[i:good + 1]
+        else:
+            shortcuts += 1
+        if n + cells.shape[0] > out.shape[0]:
+            grown = np.empty(2 * (n + cells.shape[0]), np.int64)
+            grown[:n] = out[:n]
+            out = grown
+        out[n:n + cells.shape[0] - 1] = cells[1:]
+        n += cells.shape[0] - 1
+        # A shortest grid path is never dearer than the stretch of path it replaces.
+        for q in range(1, cells.shape[0]):
+            cost += _step_cost(cells[q - 1], cells[q], cols)
+        i = good
     return out[:n].copy(), cost, checks, shortcuts
 
 
@@ -728,24 +837,35 @@ class HPAStar(GridPlanner):
     """HPA*: A* on an abstract graph of cluster entrances, refined and smoothed.
 
     See the module docstring for the algorithm. The build runs the entrance scan and one
-    in-cluster Dijkstra per abstract node (compiled); a query runs two in-cluster
-    Dijkstras (start and goal), the abstract A*, one in-cluster A* per intra edge of the
-    abstract path, and the smoothing.
+    in-cluster Dijkstra per abstract node (compiled), keeping the distances and the paths
+    between the nodes of each cluster; a query runs two in-cluster Dijkstras (start and
+    goal), the abstract A*, an in-cluster A* for the edges from the start and to the goal
+    (the intra edges' paths are copied), and the smoothing.
 
     Parameters
     ----------
     grid : OccupancyGrid
         The map.
     cluster_size : int, default 10
-        Side of the square clusters in cells (>= 2). Larger clusters make a smaller abstract
-        graph (faster queries, less memory) whose paths drag more towards the entrances.
+        Side of the square clusters in cells (>= 2); 10 is the paper's. Larger clusters make
+        an abstract graph of fewer nodes (with more edges each), and paths that cross fewer
+        borders, so drag less towards the entrances; the build's time and memory grow with
+        them (each cluster keeps the paths between its nodes), and so does the start and
+        goal insertion (a Dijkstra over a cluster each). On the long scenarios of the four
+        512 x 512 Moving AI maps (random clutter, a maze, rooms, a game map), sizes 10 to 64
+        measured side by side, 48 did best: smoothed paths 0.7 % (random512-10-0) and 0.5 %
+        (AR0011SR) above the optimum on average and optimal on the other two (with 32:
+        0.9 % and 0.9 %; with 16: 1.4 % and 0.6 %; with 10: 1.6 % and 0.05 %), queries
+        6-40x faster than A* (with 10: 2.5-11x; with 64 the insertion made them slower on
+        two maps), builds up to about 2 s and 30 MB at their peak (16 MB kept). So use 48
+        on maps of that size.
     smooth : bool, default True
-        Shortcut the refined path along straight segments in line of sight (rasterised into
-        allowed cell moves).
+        Shortcut the refined path by shortest grid paths between its cells (see the module
+        docstring).
     connectivity : {4, 8}, default 8
     corner_cutting : bool, default False
         The movement rule (:class:`~gridbridge.moves.MovementRule`) of every step, of the
-        in-cluster distances and of the smoothing's line of sight.
+        in-cluster distances and of the smoothing's shortcuts.
 
     Attributes
     ----------
@@ -763,13 +883,14 @@ class HPAStar(GridPlanner):
     ``stats.expansions`` counts abstract nodes closed plus cells closed by the in-cluster
     searches; ``stats.extra`` holds ``unsmoothed_cost`` (map units), ``abstract_expansions``,
     ``cell_expansions``, ``abstract_path`` (nodes on the abstract path, start and goal
-    included), ``los_checks`` and ``shortcuts`` (smoothing). ``max_expansions`` bounds the
-    start and goal insertion and the abstract search; the refinement that follows is
-    bounded by the clusters (at most ``cluster_size ** 2`` cells per intra edge).
+    included), ``shortcut_checks`` (shortest-grid-path tests) and ``shortcuts``
+    (smoothing). ``max_expansions`` bounds the start and goal insertion and the abstract
+    search; the refinement that follows is bounded by the clusters (at most
+    ``cluster_size ** 2`` cells for each of the edges from the start and to the goal).
     ``build_stats`` has ``nodes`` and ``edges`` of the abstract graph and, in ``extra``,
     ``clusters``, ``entrances``, ``transitions`` (inter edges), ``intra_edges``,
-    ``dropped_intra_edges``, ``cluster_searches``, ``cells_expanded`` and ``bytes`` (the
-    arrays kept for queries).
+    ``dropped_intra_edges``, ``cluster_searches``, ``cells_expanded``, ``path_cells`` (the
+    stored in-cluster paths' cells) and ``bytes`` (the arrays kept for queries).
 
     Examples
     --------
@@ -807,7 +928,7 @@ class HPAStar(GridPlanner):
     def __init__(self, grid: OccupancyGrid, *, cluster_size: int = 10, smooth: bool = True,
                  connectivity: int = 8, corner_cutting: bool = False) -> None:
         self._size = check_int("cluster_size", cluster_size, minimum=2,
-                               fix="give the side of a cluster in cells (the paper uses 10)")
+                               fix="give the side of a cluster in cells (default 10)")
         self._smooth = check_flag("smooth", smooth)
         super().__init__(grid, connectivity=connectivity, corner_cutting=corner_cutting)
         self.build_stats = BuildStats(self.build_stats.time_s, len(self._node_cells),
@@ -858,7 +979,7 @@ class HPAStar(GridPlanner):
                        self._drs, self._dcs, self.rule.corner_cutting)
         self._node_cells, self._nptr = _cluster_nodes(self._blocked.shape, size, clusters,
                                                       self._links, self._lptr)
-        self._dist, self._dptr, work = _cluster_distances(
+        self._dist, self._dptr, self._paths, self._pptr, work = _cluster_distances(
             self._blocked.shape, size, self._table, self._table_start, clusters,
             self._node_cells, self._nptr, self._drs, self._dcs, self._costs)
         self._assemble()
@@ -877,14 +998,20 @@ class HPAStar(GridPlanner):
         self._n_intra = int(n_intra)
         self._n_inter = len(src) - int(n_intra)
         self._dropped = int(dropped)
+        # The nodes' rows and columns, so that the search's heuristic divides nothing.
+        self._node_r, self._node_c = np.divmod(self._node_cells, max(cols, 1))
 
     def _build_extra(self) -> dict[str, Any]:
-        kept = (self._csr, self._node_cells, self._nptr, self._dist, self._dptr,
+        kept = (self._csr, self._node_cells, self._nptr, self._dist, self._dptr, self._paths,
+                self._pptr, self._node_r, self._node_c,
                 self._table, self._table_start, self._links, self._lptr, self._runs,
                 self._rptr, self._blocked)
+        n_pairs = np.diff(self._nptr) * (np.diff(self._nptr) - 1) // 2
+        path_cells = len(self._paths) - int(n_pairs.sum()) - self._n_clusters
         return {"clusters": int(self._n_clusters), "entrances": len(self._runs),
                 "transitions": self._n_inter, "intra_edges": self._n_intra,
                 "dropped_intra_edges": self._dropped, **self._build_counts,
+                "path_cells": path_cells,
                 "bytes": int(sum(a.nbytes for a in kept[0]) + sum(a.nbytes for a in kept[1:]))}
 
     # -- map edits ---------------------------------------------------------------------------
@@ -954,12 +1081,13 @@ class HPAStar(GridPlanner):
             np.empty(0, np.int64)
         rptr_n = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
         clusters = around[pick] if len(pick) else np.empty(0, np.int64)
-        dist, dptr, _ = _cluster_distances(self._blocked.shape, size, self._table,
-                                           self._table_start, clusters, rnodes, rptr_n,
-                                           self._drs, self._dcs, self._costs)
+        dist, dptr, paths, pptr, _ = _cluster_distances(
+            self._blocked.shape, size, self._table, self._table_start, clusters, rnodes,
+            rptr_n, self._drs, self._dcs, self._costs)
         self._node_cells, self._nptr = _splice(self._node_cells, self._nptr, clusters, rnodes,
                                                rptr_n)
         self._dist, self._dptr = _splice(self._dist, self._dptr, clusters, dist, dptr)
+        self._paths, self._pptr = _splice(self._paths, self._pptr, clusters, paths, pptr)
         self._assemble()
         self.last_update = {"clusters": len(redo), "groups": len(groups),
                             "time_s": time.perf_counter() - t0}
@@ -1020,7 +1148,7 @@ class HPAStar(GridPlanner):
             return CellPlan(Status.SOLVED, np.array([start], np.int64), 0.0, 0, 0,
                             np.array([start], np.int64),
                             {"unsmoothed_cost": 0.0, "abstract_expansions": 0,
-                             "cell_expansions": 0, "abstract_path": 2, "los_checks": 0,
+                             "cell_expansions": 0, "abstract_path": 2, "shortcut_checks": 0,
                              "shortcuts": 0})
         size, n_c = self._size, -(-cols // self._size)
         ks = s // cols // size * n_c + (s % cols) // size
@@ -1045,7 +1173,7 @@ class HPAStar(GridPlanner):
         (d_s, direct, _), (d_t, _, _) = ends
         ok_s, ok_t = np.isfinite(d_s), np.isfinite(d_t)
         code, g, parent, order, a_exp, a_gen = _abstract_search(
-            *self._csr, self._node_cells, cols,
+            *self._csr, self._node_r, self._node_c,
             np.arange(self._nptr[ks], self._nptr[ks + 1])[ok_s], d_s[ok_s],
             np.arange(self._nptr[kt], self._nptr[kt + 1])[ok_t], d_t[ok_t], direct, goal[0],
             goal[1], self.rule.heuristic_code, budget)
@@ -1061,8 +1189,8 @@ class HPAStar(GridPlanner):
         inner = ids < n
         waypoints[inner] = self._node_cells[ids[inner]]
         cells, r_exp = _refine(self._blocked.shape, size, self._table, self._table_start,
-                               waypoints, self._drs, self._dcs, self._costs,
-                               self.rule.heuristic_code)
+                               ids, waypoints, self._nptr, self._paths, self._pptr, self._drs,
+                               self._dcs, self._costs, self.rule.heuristic_code)
         work += int(r_exp)
         unsmoothed = float(g[n + 1])
         cost, checks, shortcuts = unsmoothed, 0, 0
@@ -1072,6 +1200,6 @@ class HPAStar(GridPlanner):
                                                      self.rule.corner_cutting)
         counters.update(unsmoothed_cost=unsmoothed * self.grid.resolution,
                         cell_expansions=work, abstract_path=len(ids),
-                        los_checks=int(checks), shortcuts=int(shortcuts))
+                        shortcut_checks=int(checks), shortcuts=int(shortcuts))
         return CellPlan(Status.SOLVED, flat_to_cells(cells, cols), float(cost),
                         work + int(a_exp), int(a_gen), visited, counters)

@@ -11,7 +11,11 @@
   6), plus ``2 - sqrt 2`` where a diagonal crossing becomes two orthogonal steps. So
   ``unsmoothed_cost <= optimum + X * (2 m + 2 - sqrt 2)``, and smoothing only shortens.
 * The abstract graph: its intra edges and the query's abstract cost are checked against
-  csgraph distances inside each cluster and networkx's Dijkstra on the drawn graph.
+  csgraph distances inside each cluster and networkx's Dijkstra on the drawn graph; the
+  in-cluster paths the build stores are chains of allowed steps inside their cluster, of
+  the csgraph distance.
+* Smoothing's shortcuts: a shortest grid path (octile or Manhattan) between two cells is
+  found exactly when csgraph's distance between them equals the grid distance.
 * Map edits: after ``update_cells`` the planner equals a freshly built one, and reaches
   exactly what A* on the edited grid reaches.
 * The Moving AI optima in ``../shared/benchmarks`` (skipped without them): the small maps
@@ -35,7 +39,7 @@ from helpers.oracles import oracle_field, step_allowed_oracle
 
 from gridbridge import AStar, OccupancyGrid
 from gridbridge.planners.base import PLANNERS
-from gridbridge.planners.hpa_star import TWO_TRANSITIONS, HPAStar
+from gridbridge.planners.hpa_star import TWO_TRANSITIONS, HPAStar, _pair_index, _shortest_cells
 from polyplan import InvalidOptionError, InvalidQueryError, Status, path_length
 
 TOL = 1e-9
@@ -263,6 +267,74 @@ def test_abstract_graph_distances_and_costs_against_networkx(seed):
             assert abs(res.cost - want) <= 1e-9 * max(1.0, want)  # smooth=False
 
 
+@pytest.mark.parametrize("seed", range(6))
+def test_stored_paths_are_allowed_chains_of_the_in_cluster_distance(seed):
+    grid, size, rule = random_grid(300 + seed)
+    hpa = HPAStar(grid, cluster_size=size, connectivity=rule[0], corner_cutting=rule[1])
+    bounds = hpa.cluster_bounds()
+    cols = grid.shape[1]
+    checked = 0
+    for k, (r0, c0, r1, c1) in enumerate(bounds):
+        nodes = hpa._node_cells[hpa._nptr[k]:hpa._nptr[k + 1]]
+        m, width = len(nodes), c1 - c0
+        head = hpa._pptr[k]
+        data = head + m * (m - 1) // 2 + 1
+        inside = grid.blocked[r0:r1, c0:c1]
+        for a in range(m):
+            field = oracle_field(inside, rule, (nodes[a] // cols - r0, nodes[a] % cols - c0))
+            for b in range(a + 1, m):
+                p = _pair_index(a, b, m)
+                loc = hpa._paths[data + hpa._paths[head + p]:data + hpa._paths[head + p + 1]]
+                want = field[nodes[b] // cols - r0, nodes[b] % cols - c0]
+                if math.isinf(want):
+                    assert len(loc) == 0
+                    continue
+                cells = np.column_stack([loc // width + r0, loc % width + c0])
+                assert cells[0, 0] * cols + cells[0, 1] == nodes[a]
+                assert cells[-1, 0] * cols + cells[-1, 1] == nodes[b]
+                cost = sum(SQRT2 if (u != v).all() else 1.0 for u, v in zip(cells[:-1], cells[1:]))
+                for u, v in zip(cells[:-1], cells[1:]):
+                    assert step_allowed_oracle(inside, u - [r0, c0], v - [r0, c0], rule)
+                assert abs(cost - want) <= 1e-9 * max(1.0, want)
+                checked += 1
+    assert checked > 0 or len(hpa._node_cells) < 2
+
+
+def grid_distance(a, b, rule) -> float:
+    dr, dc = abs(a[0] - b[0]), abs(a[1] - b[1])
+    if rule[0] == 4:
+        return float(dr + dc)
+    return min(dr, dc) * SQRT2 + abs(dr - dc)
+
+
+@pytest.mark.parametrize("seed", range(9))
+def test_shortest_grid_paths_exist_exactly_when_csgraph_says_so(seed):
+    rng = np.random.default_rng(400 + seed)
+    rule = RULES[seed % 3]
+    rows, cols = (int(v) for v in rng.integers(2, 30, size=2))
+    blocked = rng.random((rows, cols)) < float(rng.choice([0.1, 0.25, 0.4]))
+    grid = OccupancyGrid(blocked)
+    reach = np.empty(rows * cols, np.bool_)
+    found = 0
+    for s, g in free_pairs(grid, 60, seed):
+        best = oracle_field(blocked, rule, s)[g]
+        got = _shortest_cells(blocked, s[0], s[1], g[0], g[1], rule[0], rule[1], reach)
+        want = grid_distance(s, g, rule)
+        shortest = abs(best - want) <= 1e-9 * max(1.0, want)
+        assert (len(got) > 0) == shortest, (s, g, rule, best, want)
+        if not shortest:
+            continue
+        found += 1
+        cells = np.column_stack([got // cols, got % cols])
+        assert tuple(cells[0]) == s and tuple(cells[-1]) == g
+        cost = 0.0
+        for u, v in zip(cells[:-1], cells[1:]):
+            assert step_allowed_oracle(blocked, u, v, rule)
+            cost += SQRT2 if (u != v).all() else 1.0
+        assert abs(cost - want) <= 1e-9 * max(1.0, want)
+    assert found > 0
+
+
 # -- map edits ----------------------------------------------------------------------------
 
 
@@ -271,6 +343,8 @@ def same_planner(a: HPAStar, b: HPAStar) -> None:
     for x, y in zip(a._csr, b._csr, strict=True):
         np.testing.assert_array_equal(x, y)
     np.testing.assert_array_equal(a._table, b._table)
+    np.testing.assert_array_equal(a._paths, b._paths)
+    np.testing.assert_array_equal(a._pptr, b._pptr)
     np.testing.assert_array_equal(a.grid.blocked, b.grid.blocked)
 
 
@@ -438,7 +512,7 @@ def test_small_movingai_maps_every_scenario(name):
     grid = load_grid(name)
     hpa = HPAStar(grid)
     astar = AStar(grid)
-    per = detour_per_crossing(10, (8, False))
+    per = detour_per_crossing(hpa.cluster_size, (8, False))
     ratios = []
     for s in load_scenarios(name):
         want = s.optimal_length
@@ -447,7 +521,7 @@ def test_small_movingai_maps_every_scenario(name):
         steps = check_cells_vectorised(grid.blocked, res.cells)
         assert abs(steps - res.cost) <= 1e-9 * max(1.0, steps)
         assert res.cost >= want - tolerance(name, want)
-        x = crossings(astar.query(s.start_point, s.goal_point).cells, 10)
+        x = crossings(astar.query(s.start_point, s.goal_point).cells, hpa.cluster_size)
         assert res.stats.extra["unsmoothed_cost"] <= want + x * per + tolerance(name, want)
         if want > 0:
             ratios.append(res.cost / want)
@@ -455,10 +529,13 @@ def test_small_movingai_maps_every_scenario(name):
     assert np.mean(ratios) <= 1.03
 
 
-#: The 512 x 512 maps, with the mean and worst ratio to the optimum measured after
-#: smoothing on the long scenarios below (clusters of 10), plus a margin.
-LARGE = {"random512-10-0": (1.03, 1.05), "maze512-1-0": (1.001, 1.01),
-         "8room_000": (1.02, 1.04), "AR0011SR": (1.01, 1.03)}
+#: The 512 x 512 maps, with bounds on the mean and worst ratio to the optimum after
+#: smoothing on the long scenarios below (clusters of 48, the size the docstring advises for
+#: maps of this size): the issue's target (1 % on
+#: average) and the worst measured plus a margin. Measured: mean 1.0079 and worst 1.0117
+#: on random512-10-0, 1.0054 and 1.0066 on AR0011SR, 1.0 on the other two.
+LARGE = {"random512-10-0": (1.01, 1.02), "maze512-1-0": (1.001, 1.001),
+         "8room_000": (1.001, 1.001), "AR0011SR": (1.01, 1.01)}
 
 
 @requires_benchmarks
@@ -469,7 +546,7 @@ def test_long_scenarios_of_the_512_maps(name):
     top = max(s.bucket for s in scens)
     longs = [s for s in scens if s.bucket >= top - 9]
     pick = np.random.default_rng(sum(map(ord, name))).choice(len(longs), 12, replace=False)
-    hpa = HPAStar(grid)
+    hpa = HPAStar(grid, cluster_size=48)
     ratios, raw = [], []
     for i in sorted(pick):
         s = longs[i]
