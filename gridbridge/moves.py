@@ -48,7 +48,7 @@ from polyplan.core import check_flag, option_error
 
 __all__ = ["MovementRule", "MoveTable", "SQRT2", "step_allowed", "octile", "heuristic",
            "heuristic_field", "H_ZERO", "H_MANHATTAN", "H_OCTILE", "move_masks",
-           "refresh_masks", "block_cells", "flat_to_cells"]
+           "refresh_masks", "block_cells", "flat_to_cells", "unravel_cells"]
 
 SQRT2 = math.sqrt(2.0)
 
@@ -291,7 +291,9 @@ class MoveTable:
 
 
 @nb.njit(cache=True)
-def _unravel(flat, cols):
+def unravel_cells(flat, cols):
+    """Flat cell indices (int array (N,)) as ``(row, col)`` rows (int64 array (N, 2)): the
+    compiled core of :func:`flat_to_cells`, for kernels that hand back finished cells."""
     out = np.empty((flat.shape[0], 2), np.int64)
     for i in range(flat.shape[0]):
         r = flat[i] // cols
@@ -305,4 +307,4 @@ def flat_to_cells(flat: np.ndarray, cols: int) -> np.ndarray:
     flat = np.ascontiguousarray(flat, dtype=np.int64).reshape(-1)
     if cols == 0 or len(flat) == 0:
         return np.empty((0, 2), np.int64)
-    return _unravel(flat, cols)
+    return unravel_cells(flat, cols)

@@ -19,15 +19,18 @@ import numba as nb
 import numpy as np
 
 from gridbridge.line_of_sight import los_free
-from gridbridge.planners.base import CellPlan, GridPlanner
+from gridbridge.moves import unravel_cells
+from gridbridge.planners.base import GROW_CODE, CellPlan, GridPlanner, next_epoch
 from polyplan.core import BUDGET_CODE, NO_PATH_CODE, SOLVED_CODE
-from polyplan.kernels.heap import heap_new, heap_pop, heap_push, heap_room
+from polyplan.kernels.heap import heap_pop, heap_push
+from polyplan.kernels.paths import trace_parents
 
 __all__ = ["AnyAnglePlanner", "any_angle_search"]
 
-# _SURE is an open cell whose parent is known to be in sight (a step from the start, or a
-# lazy repair), so expanding it needs no check.
-_UNSEEN, _OPEN, _CLOSED, _SURE = 0, 1, 2, 3
+# The state nibble of a stamp (gridbridge.planners.base.next_epoch). _SURE is an open cell
+# whose parent is known to be in sight (a step from the start, or a lazy repair), so
+# expanding it needs no check.
+_OPEN, _CLOSED, _SURE = 1, 2, 3
 
 
 @nb.njit(cache=True, inline="always")
@@ -37,9 +40,10 @@ def _dist(r0, c0, r1, c1):
     return math.sqrt(float(dr * dr + dc * dc))
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, nogil=True)
 def any_angle_search(blocked, masks, offsets, drs, dcs, costs, sr, sc, gr, gc,
-                     corner_cutting, lazy, requeue, max_exp):
+                     corner_cutting, lazy, requeue, max_exp, g, parent, stamp, epoch, order,
+                     heap):
     """Theta* (``lazy=False``) or Lazy Theta* (``lazy=True``) between two free cells.
 
     Parameters
@@ -56,33 +60,38 @@ def any_angle_search(blocked, masks, offsets, drs, dcs, costs, sr, sc, gr, gc,
         Lazy only: a cell whose g rises in its repair goes back to the open list.
     max_exp : int
         Expansion budget, -1 for none.
+    g, parent, stamp, epoch, order, heap : ndarrays
+        The per-cell arrays and buffers of a
+        :class:`~gridbridge.planners.base.SearchScratch`: a cell's entries count only where
+        its stamp is this query's generation, so nothing of the grid's size is allocated or
+        cleared.
 
     Returns
     -------
     status : int
-        The status code (:data:`~polyplan.core.SOLVED_CODE`, ...).
-    g, parent : ndarrays of shape (rows * cols,)
-        Meaningful only at reached cells; the start's parent is -1, so
-        :func:`polyplan.kernels.paths.trace_parents` walks a path back from the goal.
-    order : int64 ndarray of shape (rows * cols,)
-        ``order[:expansions]`` are the expanded flat cells in expansion order.
+        The status code (:data:`~polyplan.core.SOLVED_CODE`, ...), or
+        :data:`~gridbridge.planners.base.GROW_CODE` when ``heap`` ran out of room (grow it
+        and search again).
+    cost : float
+        The path's cost in cells (``inf`` unless solved).
+    cells : int64 ndarray of shape (K, 2)
+        The path's corner cells ``(row, col)``, start first; empty unless solved.
+    visited : int64 ndarray of shape (M, 2)
+        The expanded cells in expansion order.
     expansions, generated, los_checks, repairs : int
         ``repairs`` counts lazy line-of-sight checks that failed.
     """
-    rows, cols = blocked.shape
-    n = rows * cols
-    # Only the state is zero-filled: g and parent are read only where the state says they
-    # were written, so a query on a large grid costs little more than its expansions.
-    state = np.zeros(n, np.uint8)
-    g = np.empty(n, np.float64)
-    parent = np.empty(n, np.int64)
-    order = np.empty(n, np.int64)
+    cols = blocked.shape[1]
+    e = next_epoch(stamp, epoch)
+    is_open = (e << 4) | _OPEN
+    is_closed = (e << 4) | _CLOSED
+    is_sure = (e << 4) | _SURE
+    room = heap.shape[0]
     start = sr * cols + sc
     goal = gr * cols + gc
     g[start] = 0.0
     parent[start] = -1
-    state[start] = _OPEN
-    heap = heap_new(1024)
+    stamp[start] = is_open
     size = heap_push(heap, 0, _dist(sr, sc, gr, gc), 0.0, start)
     generated = 1
     expansions = 0
@@ -92,14 +101,14 @@ def any_angle_search(blocked, masks, offsets, drs, dcs, costs, sr, sc, gr, gc,
     nsteps = drs.shape[0]
     while size > 0:
         u, gk, size = heap_pop(heap, size)
-        if state[u] == _CLOSED or gk != g[u]:
+        if stamp[u] == is_closed or gk != g[u]:
             # A stale copy: the cell was pushed again with another g (an improvement, or a
             # lazy repair that raised it) and the current copy decides.
             continue
         ur = u // cols
         uc = u - ur * cols
         p = parent[u]
-        if lazy and p >= 0 and state[u] != _SURE:
+        if lazy and p >= 0 and stamp[u] != is_sure:
             pr = p // cols
             pc = p - pr * cols
             los_checks += 1
@@ -114,7 +123,7 @@ def any_angle_search(blocked, masks, offsets, drs, dcs, costs, sr, sc, gr, gc,
                     if not (bits >> k) & 1:
                         continue
                     v = u + offsets[k]
-                    if state[v] == _CLOSED and g[v] + costs[k] < best:
+                    if stamp[v] == is_closed and g[v] + costs[k] < best:
                         best = g[v] + costs[k]
                         best_p = v
                 repairs += 1
@@ -125,12 +134,14 @@ def any_angle_search(blocked, masks, offsets, drs, dcs, costs, sr, sc, gr, gc,
                     # u came off the list with an optimistic key; expanding it now could
                     # close it before cells that are really cheaper. Back on the list with
                     # its true key, and with a parent known to be in sight.
-                    state[u] = _SURE
-                    heap = heap_room(heap, size)
+                    if size == room:
+                        status = GROW_CODE
+                        break
+                    stamp[u] = is_sure
                     size = heap_push(heap, size, best + _dist(ur, uc, gr, gc), best, u)
                     generated += 1
                     continue
-        state[u] = _CLOSED
+        stamp[u] = is_closed
         order[expansions] = u
         expansions += 1
         if u == goal:
@@ -153,19 +164,20 @@ def any_angle_search(blocked, masks, offsets, drs, dcs, costs, sr, sc, gr, gc,
             vr = ur + drs[k]
             vc = uc + dcs[k]
             v = u + offsets[k]
-            sv = state[v]
-            if sv == _CLOSED:
+            sv = stamp[v]
+            if sv == is_closed:
                 continue
-            new_state = _OPEN
+            seen = sv == is_open or sv == is_sure
+            new_state = is_open
             if p < 0:
                 new_g = gu + costs[k]
                 new_p = u
-                new_state = _SURE
+                new_state = is_sure
             else:
                 through_parent = gp + _dist(pr, pc, vr, vc)
                 # The grand-parent route is never longer than the step (triangle inequality),
                 # so when even it cannot improve v no line of sight is worth checking.
-                if sv != _UNSEEN and through_parent >= g[v]:
+                if seen and through_parent >= g[v]:
                     continue
                 if lazy:
                     new_g = through_parent
@@ -178,14 +190,23 @@ def any_angle_search(blocked, masks, offsets, drs, dcs, costs, sr, sc, gr, gc,
                     else:
                         new_g = gu + costs[k]
                         new_p = u
-            if sv == _UNSEEN or new_g < g[v]:
+            if not seen or new_g < g[v]:
+                if size == room:
+                    status = GROW_CODE
+                    break
                 g[v] = new_g
                 parent[v] = new_p
-                state[v] = new_state
-                heap = heap_room(heap, size)
+                stamp[v] = new_state
                 size = heap_push(heap, size, new_g + _dist(vr, vc, gr, gc), new_g, v)
                 generated += 1
-    return status, g, parent, order, expansions, generated, los_checks, repairs
+        if status == GROW_CODE:
+            break
+    visited = unravel_cells(order[:expansions], cols)
+    if status != SOLVED_CODE:
+        return (status, np.inf, np.empty((0, 2), np.int64), visited, expansions, generated,
+                los_checks, repairs)
+    cells = unravel_cells(trace_parents(parent, goal), cols)
+    return status, g[goal], cells, visited, expansions, generated, los_checks, repairs
 
 
 class AnyAnglePlanner(GridPlanner):
@@ -205,16 +226,21 @@ class AnyAnglePlanner(GridPlanner):
 
     def _plan_cells(self, start: tuple[int, int], goal: tuple[int, int],
                     max_expansions: int) -> CellPlan:
-        blocked = self.grid.blocked
-        cols = blocked.shape[1]
         m = self._moves
-        status, g, parent, order, exp, gen, los, repairs = any_angle_search(
-            blocked, m.masks, m.offsets, m.drs, m.dcs, m.costs, start[0], start[1], goal[0],
-            goal[1], self.rule.corner_cutting, self.lazy, self._requeue, max_expansions)
+        scratch = self._scratch.take()
+        try:
+            while True:
+                status, cost, cells, visited, exp, gen, los, repairs = any_angle_search(
+                    self.grid.blocked, m.masks, m.offsets, m.drs, m.dcs, m.costs, start[0],
+                    start[1], goal[0], goal[1], self.rule.corner_cutting, self.lazy,
+                    self._requeue, max_expansions, scratch.g, scratch.parent, scratch.stamp,
+                    scratch.epoch, scratch.order, scratch.heap)
+                if status != GROW_CODE:
+                    break
+                scratch.grow()
+        finally:
+            self._scratch.give(scratch)
         extra = {"los_checks": int(los)}
         if self.lazy:
             extra["repairs"] = int(repairs)
-        target = goal[0] * cols + goal[1]
-        return CellPlan.from_search(status, parent, target,
-                                    g[target] if status == SOLVED_CODE else np.inf, order, exp,
-                                    gen, cols, extra)
+        return CellPlan.from_kernel(status, cells, cost, visited, exp, gen, extra)

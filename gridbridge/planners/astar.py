@@ -68,5 +68,9 @@ class AStar(GridPlanner):
 
     def _plan_cells(self, start: tuple[int, int], goal: tuple[int, int],
                     max_expansions: int) -> CellPlan:
-        return run_best_first(self._moves, start, goal, max_expansions,
-                              self.rule.heuristic_code)
+        scratch = self._scratch.take()
+        try:
+            return run_best_first(self._moves, start, goal, max_expansions,
+                                  self.rule.heuristic_code, scratch)
+        finally:
+            self._scratch.give(scratch)

@@ -6,6 +6,13 @@ polygon planners (the query template is :class:`polyplan.core.PlannerBase`), so 
 families compare row by row. Subclasses implement :meth:`GridPlanner._plan_cells` on cells
 and return a :class:`CellPlan`; this base checks the points, and turns the cells into a world
 path whose first and last points are the exact start and goal.
+
+A query costs what it touches, not the grid's size: the compiled searches keep their
+per-cell arrays (cost so far, parent, state) in a :class:`SearchScratch` that the planner
+reuses from query to query. A generation *stamp* per cell says which query wrote it (a query
+bumps the generation, :func:`next_epoch`), so nothing is cleared between queries. A
+:class:`ScratchPool` hands each query in flight a scratch of its own, so one planner can be
+queried from several threads at once.
 """
 
 from __future__ import annotations
@@ -15,6 +22,7 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
+import numba as nb
 import numpy as np
 
 from gridbridge.grid import OccupancyGrid
@@ -28,13 +36,13 @@ from polyplan.core import (
     Status,
     check_int,
     check_type,
-    path_length,
 )
-from polyplan.core.result import BuildStats, frozen_points
+from polyplan.core.result import BuildStats, frozen_points, unchecked
 from polyplan.kernels.paths import trace_parents
 
 __all__ = ["GridPlanResult", "GridPlanner", "FieldPlanner", "CellPlan", "PLANNERS", "register",
-           "check_grid"]
+           "check_grid", "SearchScratch", "ScratchPool", "next_epoch", "EPOCH_LIMIT",
+           "GROW_CODE", "world_path"]
 
 #: Registry name -> grid planner class. Every class is constructed as ``cls(grid)``.
 PLANNERS = Registry("grid planner")
@@ -43,6 +51,152 @@ PLANNERS = Registry("grid planner")
 register = PLANNERS.register
 
 _NO_CELLS = np.empty((0, 2), np.int64)
+_NO_CELLS.setflags(write=False)
+_NO_POINTS = np.empty((0, 2))
+_NO_POINTS.setflags(write=False)
+
+#: Generations a scratch counts before its stamps are cleared: a stamp is
+#: ``generation << 4 | state`` in an int32 (4 bits of per-search state: open, closed, ...).
+EPOCH_LIMIT = 2**27
+
+
+@nb.njit(cache=True)
+def next_epoch(stamp, epoch):
+    """Start a query on a scratch: the new generation ``e`` (stored in ``epoch[0]``).
+
+    A cell's entries belong to this query only where ``stamp[cell] >> 4 == e``; every other
+    cell reads as unseen, whatever its g and parent hold. When the generations run out the
+    stamps are cleared once (every ``EPOCH_LIMIT`` queries) and counting starts again.
+    """
+    e = epoch[0] + 1
+    if e >= EPOCH_LIMIT:
+        stamp[:] = 0
+        e = 1
+    epoch[0] = e
+    return e
+
+
+#: The code a compiled search returns when its open list (or stack) ran out of room: the
+#: caller grows the scratch (:meth:`SearchScratch.grow`) and runs the query again. Never a
+#: query's status (:class:`~polyplan.Status` has codes 0-2 only).
+GROW_CODE = 3
+
+
+class SearchScratch:
+    """The per-cell arrays and buffers of one compiled grid search, kept between queries.
+
+    Attributes
+    ----------
+    g : float64 ndarray of shape (n,)
+        Cost so far.
+    parent : int64 ndarray of shape (n,)
+        Flat parent cell.
+    stamp : int32 ndarray of shape (n,)
+        ``generation << 4 | state`` of the query that last wrote the cell (see
+        :func:`next_epoch`); zero-filled once, never cleared per query.
+    epoch : int64 ndarray of shape (1,)
+        The last generation used.
+    order : int64 ndarray of shape (n,)
+        The cells in the order a search closes them (each at most once).
+    heap : float64 ndarray of shape (capacity, 3)
+        The open list (:mod:`polyplan.kernels.heap`).
+    stack : int64 ndarray of shape (capacity, 2)
+        A depth-first search's stack of ``(cell, parent)``.
+
+    Notes
+    -----
+    Only ``stamp`` is written when made (and calloc gives it zero pages lazily): ``g``,
+    ``parent`` and ``order`` are read only where this query wrote them, so their pages are
+    not touched until a search does.
+
+    The kernels never grow ``heap`` or ``stack`` themselves: a buffer variable that is
+    reassigned inside a numba loop costs a reference-count increment and decrement per
+    iteration (about 6 ns, as much as the rest of a JPS+ expansion), so a kernel whose buffer
+    is full stops with :data:`GROW_CODE`, and its caller calls :meth:`grow` and runs the
+    query again. The room is kept, so that happens a few times in a planner's life.
+    """
+
+    __slots__ = ("g", "parent", "stamp", "epoch", "order", "heap", "stack")
+
+    def __init__(self, n: int) -> None:
+        self.g = np.empty(n, np.float64)
+        self.parent = np.empty(n, np.int64)
+        self.stamp = np.zeros(n, np.int32)
+        self.epoch = np.zeros(1, np.int64)
+        self.order = np.empty(max(n, 1), np.int64)
+        self.heap = np.empty((1024, 3), np.float64)
+        self.stack = np.empty((64, 2), np.int64)
+
+    def grow(self) -> None:
+        """Twice the room in ``heap`` and ``stack`` (their contents are not kept: a query
+        that ran out of room starts again)."""
+        self.heap = np.empty((2 * len(self.heap), 3), np.float64)
+        self.stack = np.empty((2 * len(self.stack), 2), np.int64)
+
+
+class ScratchPool:
+    """Scratch objects for the queries of one planner, one per query in flight.
+
+    :meth:`take` hands out a free scratch (a new one, ``kind(n)``, when all are in use) and
+    :meth:`give` returns it; ``list.pop`` and ``list.append`` are atomic, so queries from
+    several threads never share one, and the pool holds as many as were ever in flight at
+    once. A planner makes its pool empty: the first query pays for the first scratch.
+    """
+
+    __slots__ = ("kind", "n", "_free")
+
+    def __init__(self, kind: type, n: int) -> None:
+        self.kind = kind
+        self.n = n
+        self._free: list[Any] = []
+
+    def take(self) -> Any:
+        """A scratch no other query is using."""
+        try:
+            return self._free.pop()
+        except IndexError:
+            return self.kind(self.n)
+
+    def give(self, scratch: Any) -> None:
+        """Return a scratch taken with :meth:`take`."""
+        self._free.append(scratch)
+
+    def __len__(self) -> int:
+        return len(self._free)
+
+    def __getitem__(self, i: int) -> Any:
+        return self._free[i]
+
+
+@nb.njit(cache=True)
+def world_path(cells, sx, sy, tx, ty, ox, oy, res):
+    """The world path of a cell path and its length.
+
+    The exact start ``(sx, sy)``, the centres of ``cells`` (int array (K, 2) of
+    ``(row, col)``, on a grid with corner ``(ox, oy)`` and cell size ``res``) and the exact
+    goal, with each point that repeats the one before it dropped; two points (both the
+    start, or start and goal) when fewer remain. Returns ``(path (N, 2), length)``.
+    """
+    k = cells.shape[0]
+    out = np.empty((k + 2, 2))
+    out[0, 0] = sx
+    out[0, 1] = sy
+    n = 1
+    for i in range(k):
+        x = ox + (cells[i, 1] + 0.5) * res
+        y = oy + (cells[i, 0] + 0.5) * res
+        if x != out[n - 1, 0] or y != out[n - 1, 1]:
+            out[n, 0] = x
+            out[n, 1] = y
+            n += 1
+    if tx != out[n - 1, 0] or ty != out[n - 1, 1] or n < 2:
+        out[n, 0] = tx
+        out[n, 1] = ty
+        n += 1
+    length = 0.0
+    for i in range(1, n):
+        length += math.hypot(out[i, 0] - out[i - 1, 0], out[i, 1] - out[i - 1, 1])
+    return out[:n].copy(), length
 
 
 def check_grid(grid: Any) -> OccupancyGrid:
@@ -108,6 +262,27 @@ class CellPlan:
         return cls(Status.SOLVED, cells, float(cost), int(expanded), int(generated), visited,
                    extra or {})
 
+    @classmethod
+    def from_kernel(cls, code: int, cells: np.ndarray, cost: float, visited: np.ndarray,
+                    expanded: int, generated: int, extra: dict[str, Any] | None = None
+                    ) -> CellPlan:
+        """The plan of a compiled search that hands back finished cells: ``cells`` and
+        ``visited`` (int64 arrays (K, 2) and (M, 2), ``cells`` empty unless solved) must be
+        arrays the kernel made for this query, which the result then keeps as they are."""
+        status = Status.from_code(code)
+        extra = extra if extra is not None else {}
+        if status is not Status.SOLVED:
+            plan = cls(status, _NO_CELLS, math.inf, int(expanded), int(generated), visited,
+                       extra)
+        else:
+            plan = cls(status, cells, float(cost), int(expanded), int(generated), visited,
+                       extra)
+        # The kernel's arrays are its own (nothing else refers to them), so the result may
+        # take them without a copy: _finish checks that these very objects are still the
+        # plan's before it does.
+        plan._own = (plan.cells, visited)
+        return plan
+
 
 class GridPlanner(PlannerBase):
     """Base class of the grid planners (see the module docstring).
@@ -130,6 +305,8 @@ class GridPlanner(PlannerBase):
                  corner_cutting: bool = False) -> None:
         self.grid = check_grid(grid)
         t0 = time.perf_counter()
+        rows, cols = self.grid.shape
+        self._scratch = ScratchPool(SearchScratch, rows * cols)
         self.rule = MovementRule(connectivity=connectivity, corner_cutting=corner_cutting)
         self._build()
         self.build_stats = BuildStats(time_s=time.perf_counter() - t0,
@@ -163,21 +340,39 @@ class GridPlanner(PlannerBase):
 
     def _finish(self, plan: CellPlan, s: tuple, t: tuple, elapsed: float) -> GridPlanResult:
         (sp, _), (tp, _) = s, t
-        visited = plan.visited if plan.visited is not None else _NO_CELLS
-        stats = SearchStats(plan.expansions, plan.generated, elapsed, dict(plan.extra))
+        cells, visited = plan.cells, plan.visited
+        own = getattr(plan, "_own", None)
+        if own is not None and own[0] is cells and own[1] is visited:
+            # Fresh kernel output of the right shape and dtype (CellPlan.from_kernel).
+            cells.setflags(write=False)
+            visited.setflags(write=False)
+        else:
+            visited = _NO_CELLS if visited is None else frozen_points(visited, 2, "visited",
+                                                                       np.int64)
+            if plan.status is Status.SOLVED:
+                cells = frozen_points(np.asarray(cells, dtype=np.int64).reshape(-1, 2), 2,
+                                      "cells", np.int64)
+        stats = unchecked(SearchStats, {"expansions": plan.expansions,
+                                        "generated": plan.generated, "time_s": elapsed,
+                                        "extra": dict(plan.extra)})
         if plan.status is not Status.SOLVED:
-            return GridPlanResult(plan.status, np.empty((0, 2)), math.inf, self.name, stats,
-                                  visited=visited)
-        cells = np.asarray(plan.cells, dtype=np.int64).reshape(-1, 2)
+            return unchecked(GridPlanResult, {
+                "status": plan.status, "path": _NO_POINTS, "length": math.inf,
+                "planner": self.name, "stats": stats, "cells": _NO_CELLS, "visited": visited,
+                "cost": math.inf})
+        grid = self.grid
+        ox, oy = grid.origin
         # The exact query points join the centres of their own cells: that segment stays in
         # the cell, so every line-of-sight guarantee between centres carries over to the path.
-        path = np.vstack([sp, self.grid.cell_to_world(cells), tp])
-        keep = np.ones(len(path), bool)
-        keep[1:] = np.any(path[1:] != path[:-1], axis=1)
-        path = path[keep] if keep.sum() >= 2 else np.vstack([sp, tp])
-        return GridPlanResult(Status.SOLVED, path, path_length(path), self.name, stats,
-                              cells=cells, visited=visited,
-                              cost=float(plan.cost) * self.grid.resolution)
+        path, length = world_path(cells if cells.flags.c_contiguous else
+                                  np.ascontiguousarray(cells), float(sp[0]), float(sp[1]),
+                                  float(tp[0]), float(tp[1]), float(ox), float(oy),
+                                  float(grid.resolution))
+        path.setflags(write=False)
+        return unchecked(GridPlanResult, {
+            "status": Status.SOLVED, "path": path, "length": length, "planner": self.name,
+            "stats": stats, "cells": cells, "visited": visited,
+            "cost": float(plan.cost) * grid.resolution})
 
     def query(self, start: Any, goal: Any, *, max_expansions: int | None = None
               ) -> GridPlanResult:

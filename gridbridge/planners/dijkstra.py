@@ -59,7 +59,11 @@ class Dijkstra(GridPlanner):
 
     def _plan_cells(self, start: tuple[int, int], goal: tuple[int, int],
                     max_expansions: int) -> CellPlan:
-        return run_best_first(self._moves, start, goal, max_expansions, H_ZERO)
+        scratch = self._scratch.take()
+        try:
+            return run_best_first(self._moves, start, goal, max_expansions, H_ZERO, scratch)
+        finally:
+            self._scratch.give(scratch)
 
     def field(self, source: Any) -> np.ndarray:
         """The cost from a world point's cell to every cell (the grid graph is undirected,

@@ -31,13 +31,14 @@ from typing import ClassVar
 import numba as nb
 import numpy as np
 
-from gridbridge.moves import octile
-from gridbridge.planners.base import CellPlan, GridPlanner, register
-from polyplan.core import BUDGET_CODE, NO_PATH_CODE, SOLVED_CODE, Status, option_error
-from polyplan.kernels.arrays import append
-from polyplan.kernels.heap import heap_new, heap_pop, heap_push, heap_room
+from gridbridge.moves import octile, unravel_cells
+from gridbridge.planners.base import GROW_CODE, CellPlan, GridPlanner, next_epoch, register
+from polyplan.core import BUDGET_CODE, NO_PATH_CODE, SOLVED_CODE, option_error
+from polyplan.kernels.heap import heap_pop, heap_push
+from polyplan.kernels.paths import trace_parents
 
-__all__ = ["JPS", "DIRECTION_OF", "ROW_PART", "COL_PART", "interpolate_jumps"]
+__all__ = ["JPS", "DIRECTION_OF", "ROW_PART", "COL_PART", "interpolate_jumps",
+           "interpolate_cells", "jps_search"]
 
 # Direction k is MovementRule.steps()[k]: 0..3 straight, 4..7 diagonal. DIRECTION_OF maps
 # (dr + 1) * 3 + (dc + 1) to k; ROW_PART and COL_PART give the straight directions that a
@@ -138,20 +139,35 @@ def _successor_dirs(masks, offsets, u, parent_cell, cols, out):
     return 3
 
 
-@nb.njit(cache=True)
-def _jps(masks, cols, offsets, source, target, max_exp):
-    n = masks.shape[0]
-    state = np.zeros(n, np.uint8)  # 0 unseen, 1 open, 2 closed
-    g = np.empty(n, np.float64)
-    parent = np.empty(n, np.int64)
-    order = np.empty(64, np.int64)
+_OPEN, _CLOSED = 1, 2  # the state nibble of a stamp (gridbridge.planners.base.next_epoch)
+
+
+@nb.njit(cache=True, nogil=True)
+def jps_search(masks, cols, offsets, source, target, max_exp, g, parent, stamp, epoch, order,
+               heap):
+    """JPS from flat cell ``source`` to ``target`` on the caller's per-cell arrays and
+    buffers (a :class:`~gridbridge.planners.base.SearchScratch`: entries count where their
+    stamp is this query's generation, so nothing of the grid's size is allocated or
+    cleared).
+
+    Returns
+    -------
+    code, cost, cells, jumps, visited, n_expanded, generated, scanned
+        ``jumps`` the path's jump points and ``cells`` every cell between them (int arrays
+        (J, 2) and (K, 2) of ``(row, col)``, start first, empty unless solved), ``cost`` in
+        cells, ``visited`` the expanded jump points in order; ``code`` may be
+        :data:`~gridbridge.planners.base.GROW_CODE` (grow the heap and ask again).
+    """
+    e = next_epoch(stamp, epoch)
+    is_open = (e << 4) | _OPEN
+    is_closed = (e << 4) | _CLOSED
+    room = heap.shape[0]
     dirs = np.empty(8, np.int64)
     tr = target // cols
     tc = target - tr * cols
-    heap = heap_new(256)
     g[source] = 0.0
     parent[source] = -1
-    state[source] = 1
+    stamp[source] = is_open
     size = heap_push(heap, 0, 0.0, 0.0, source)
     generated = 1
     expanded = 0
@@ -159,10 +175,10 @@ def _jps(masks, cols, offsets, source, target, max_exp):
     status = NO_PATH_CODE
     while size > 0:
         u, gu, size = heap_pop(heap, size)
-        if state[u] == 2:
+        if stamp[u] == is_closed:
             continue
-        state[u] = 2
-        order = append(order, expanded, u)
+        stamp[u] = is_closed
+        order[expanded] = u
         expanded += 1
         if u == target:
             status = SOLVED_CODE
@@ -180,34 +196,70 @@ def _jps(masks, cols, offsets, source, target, max_exp):
             else:
                 jp, steps = _jump_diagonal(masks, offsets, u, k, target)
             scanned += steps
-            if jp < 0 or state[jp] == 2:
+            if jp < 0:
+                continue
+            sj = stamp[jp]
+            if sj == is_closed:
                 continue
             rj = jp // cols
             cj = jp - rj * cols
             # Jump points lie on a straight or diagonal line from u, so the octile distance
             # is the exact cost of the line.
             gj = gu + octile(ru, cu, rj, cj)
-            if state[jp] == 0 or gj < g[jp]:
+            if sj != is_open or gj < g[jp]:
+                if size == room:
+                    status = GROW_CODE
+                    break
                 g[jp] = gj
                 parent[jp] = u
-                state[jp] = 1
-                heap = heap_room(heap, size)
+                stamp[jp] = is_open
                 size = heap_push(heap, size, gj + octile(rj, cj, tr, tc), gj, jp)
                 generated += 1
-    return status, g, parent, order, expanded, generated, scanned
+        if status == GROW_CODE:
+            break
+    visited = unravel_cells(order[:expanded], cols)
+    if status != SOLVED_CODE:
+        none = np.empty((0, 2), np.int64)
+        return status, np.inf, none, none, visited, expanded, generated, scanned
+    jumps = unravel_cells(trace_parents(parent, target), cols)
+    return (status, g[target], interpolate_cells(jumps), jumps, visited, expanded, generated,
+            scanned)
+
+
+@nb.njit(cache=True)
+def interpolate_cells(jumps):
+    """Every cell on the straight and diagonal segments between consecutive rows of
+    ``jumps`` (int64 array (J, 2)), the first row included."""
+    n = jumps.shape[0]
+    if n == 0:
+        return np.empty((0, 2), np.int64)
+    total = 1
+    for i in range(1, n):
+        total += max(abs(jumps[i, 0] - jumps[i - 1, 0]), abs(jumps[i, 1] - jumps[i - 1, 1]))
+    out = np.empty((total, 2), np.int64)
+    out[0, 0] = jumps[0, 0]
+    out[0, 1] = jumps[0, 1]
+    j = 1
+    for i in range(1, n):
+        r = jumps[i - 1, 0]
+        c = jumps[i - 1, 1]
+        dr = jumps[i, 0] - r
+        dc = jumps[i, 1] - c
+        steps = max(abs(dr), abs(dc))
+        sr = (dr > 0) - (dr < 0)
+        sc = (dc > 0) - (dc < 0)
+        for t in range(1, steps + 1):
+            out[j, 0] = r + t * sr
+            out[j, 1] = c + t * sc
+            j += 1
+    return out
 
 
 def interpolate_jumps(jump_cells: np.ndarray) -> np.ndarray:
-    """Every cell on the straight and diagonal segments between consecutive jump points."""
-    # Vectorised: a maze path has thousands of jump points, and a Python loop over the
-    # segments would cost several times the search itself.
-    a = jump_cells[:-1]
-    d = np.diff(jump_cells, axis=0)
-    steps = np.abs(d).max(axis=1)
-    seg = np.repeat(np.arange(len(d)), steps)
-    along = np.arange(1, int(steps.sum()) + 1) - np.repeat(np.cumsum(steps) - steps, steps)
-    cells = a[seg] + along[:, None] * np.sign(d)[seg]
-    return np.concatenate([jump_cells[:1], cells]).astype(np.int64)
+    """Every cell on the straight and diagonal segments between consecutive jump points
+    (int array (J, 2) of ``(row, col)``), as an int64 array (K, 2), the first point
+    included."""
+    return interpolate_cells(np.ascontiguousarray(jump_cells, dtype=np.int64).reshape(-1, 2))
 
 
 @register
@@ -274,16 +326,21 @@ class JPS(GridPlanner):
                     max_expansions: int) -> CellPlan:
         m = self._moves
         cols = m.cols
-        target = goal[0] * cols + goal[1]
-        status, g, parent, order, expanded, generated, scanned = _jps(
-            m.masks, cols, m.offsets, start[0] * cols + start[1], target, max_expansions)
-        plan = CellPlan.from_search(status, parent, target, g[target] if status == SOLVED_CODE
-                                    else np.inf, order, expanded, generated, cols,
-                                    {"scanned": int(scanned)})
-        if plan.status is Status.SOLVED:
-            # The search's parents are jump points; the plan's cells are every step between.
-            jumps = plan.cells
+        source, target = start[0] * cols + start[1], goal[0] * cols + goal[1]
+        scratch = self._scratch.take()
+        try:
+            while True:
+                status, cost, cells, jumps, visited, expanded, generated, scanned = \
+                    jps_search(m.masks, cols, m.offsets, source, target, max_expansions,
+                               scratch.g, scratch.parent, scratch.stamp, scratch.epoch,
+                               scratch.order, scratch.heap)
+                if status != GROW_CODE:
+                    break
+                scratch.grow()
+        finally:
+            self._scratch.give(scratch)
+        extra = {"scanned": int(scanned)}
+        if status == SOLVED_CODE:
             jumps.setflags(write=False)
-            plan.extra["jump_points"] = jumps
-            plan.cells = interpolate_jumps(jumps)
-        return plan
+            extra["jump_points"] = jumps
+        return CellPlan.from_kernel(status, cells, cost, visited, expanded, generated, extra)

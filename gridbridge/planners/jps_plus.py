@@ -51,19 +51,17 @@ import numba as nb
 import numpy as np
 
 from gridbridge.grid import OccupancyGrid
-from gridbridge.moves import SQRT2, flat_to_cells, octile
-from gridbridge.planners.base import CellPlan, GridPlanner, register
+from gridbridge.moves import SQRT2, octile, unravel_cells
+from gridbridge.planners.base import GROW_CODE, CellPlan, GridPlanner, ScratchPool, register
 from gridbridge.planners.jps import COL_PART, DIRECTION_OF, ROW_PART
 from polyplan.core import (
     BUDGET_CODE,
     NO_PATH_CODE,
     SOLVED_CODE,
-    Status,
     check_flag,
     check_int,
     option_error,
 )
-from polyplan.kernels.arrays import append
 from polyplan.kernels.heap import heap_new, heap_pop, heap_push, heap_room
 
 __all__ = ["JPSPlus", "DEFAULT_MAX_BOUNDING_CELLS"]
@@ -149,15 +147,18 @@ def fill_jump_tables(masks, rows, cols, offsets, drs, dcs, jump):
 NODE = np.dtype([("g", np.float64), ("stamp", np.int32), ("parent", np.int32)], align=True)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, nogil=True)
 def jps_plus_search(jump, masks, cols, offsets, drs, dcs, source, target, max_exp, boxes,
-                    bounded, nodes, epoch):
+                    bounded, nodes, epoch, order, stack, heap):
     """A* over jump points read from the tables, from flat cell ``source`` to ``target``.
 
     With ``bounded`` a jump from ``u`` in direction ``k`` is skipped unless the goal lies in
     ``boxes[u, k]`` (``row_min, row_max, col_min, col_max``). ``nodes`` (:data:`NODE`
     records, one per cell) hold the search's state where their stamp belongs to this query
-    (``epoch[0]``, incremented here), so nothing of the grid's size is allocated or cleared.
+    (``epoch[0]``, incremented here), so nothing of the grid's size is allocated or cleared;
+    ``order`` (an entry per cell), ``stack`` and ``heap`` are the caller's buffers too (a
+    :class:`_QueryState`), so that no buffer is reassigned in the loop (see
+    :class:`~gridbridge.planners.base.SearchScratch`).
 
     A successor whose ``f`` equals that of the node expanded is expanded next without
     passing through the heap (it is as good as the heap's best: ``f`` never decreases along
@@ -165,9 +166,11 @@ def jps_plus_search(jump, masks, cols, offsets, drs, dcs, source, target, max_ex
 
     Returns
     -------
-    code, cost, path, jumps, order, n_expanded, generated, pruned
-        ``path`` is every flat cell of the path and ``jumps`` its nodes (both start first,
-        empty unless solved); ``order[:n_expanded]`` holds the expanded nodes.
+    code, cost, cells, jumps, visited, n_expanded, generated, pruned
+        ``cells`` is every cell of the path and ``jumps`` its nodes (int arrays (K, 2) and
+        (J, 2) of ``(row, col)``, start first, empty unless solved); ``visited`` holds the
+        expanded nodes in order. ``code`` is :data:`~gridbridge.planners.base.GROW_CODE`
+        when ``stack`` or ``heap`` ran out of room (grow them and search again).
     """
     e = epoch[0] + 1
     if 2 * e + 1 >= 2**26:
@@ -177,12 +180,9 @@ def jps_plus_search(jump, masks, cols, offsets, drs, dcs, source, target, max_ex
     epoch[0] = e
     is_open = np.int32(2 * e)
     is_closed = np.int32(2 * e + 1)
-    order = np.empty(64, np.int64)
-    stack = np.empty(64, np.int64)
     depth = 0
     tr = target // cols
     tc = target - tr * cols
-    heap = heap_new(256)
     nodes[source].g = 0.0
     nodes[source].parent = -1
     nodes[source].stamp = is_open * 16 + _START
@@ -206,7 +206,7 @@ def jps_plus_search(jump, masks, cols, offsets, drs, dcs, source, target, max_ex
             continue
         came = st & 15
         nodes[u].stamp = is_closed * 16 + came
-        order = append(order, expanded, u)
+        order[expanded] = u
         expanded += 1
         if u == target:
             status = SOLVED_CODE
@@ -258,14 +258,22 @@ def jps_plus_search(jump, masks, cols, offsets, drs, dcs, source, target, max_ex
                 fv = gv + octile(rv, v - rv * cols, tr, tc)
                 generated += 1
                 if fv <= fu + 1e-12 * (abs(fu) + abs(fv) + 1.0):
-                    stack = append(stack, depth, v)
+                    if depth == stack.shape[0]:
+                        status = GROW_CODE
+                        break
+                    stack[depth] = v
                     depth += 1
                 else:
-                    heap = heap_room(heap, size)
+                    if size == heap.shape[0]:
+                        status = GROW_CODE
+                        break
                     size = heap_push(heap, size, fv, gv, v)
+        if status == GROW_CODE:
+            break
+    visited = unravel_cells(order[:expanded], cols)
     if status != SOLVED_CODE:
-        none = np.empty(0, np.int64)
-        return status, np.inf, none, none, order, expanded, generated, pruned
+        none = np.empty((0, 2), np.int64)
+        return status, np.inf, none, none, visited, expanded, generated, pruned
     count = 1
     cells = 1
     v = target
@@ -296,7 +304,8 @@ def jps_plus_search(jump, masks, cols, offsets, drs, dcs, source, target, max_ex
             path[j] = v - t * step
             j -= 1
         v = p
-    return status, nodes[target].g, path, jumps, order, expanded, generated, pruned
+    return (status, nodes[target].g, unravel_cells(path, cols), unravel_cells(jumps, cols),
+            visited, expanded, generated, pruned)
 
 
 # -- goal bounding: one canonical Dijkstra per free cell --------------------------------------
@@ -527,8 +536,9 @@ class JPSPlus(GridPlanner):
     ``build_stats.extra`` holds ``jump_table_s`` and ``jump_table_bytes_per_cell``, with
     goal bounding ``bounding_s``, ``bounding_bytes_per_cell``, ``bounding_searches`` (one
     per free cell) and ``bounding_expansions``, and ``bytes_per_cell``: those tables plus
-    one query's per-cell state (16 bytes), which the planner keeps between queries instead
-    of allocating it for each (a query on another thread meanwhile makes its own).
+    one query's per-cell state (24 bytes: a node record and a place in the expansion
+    order), which the planner keeps between queries instead of allocating it for each (a
+    query on another thread meanwhile takes one of its own).
 
     Examples
     --------
@@ -606,9 +616,11 @@ class JPSPlus(GridPlanner):
             self._boxes = np.zeros((1, 8, 4), dtype)  # never read
         self._jump.setflags(write=False)
         self._boxes.setflags(write=False)
-        # One query's state, made here so that the build's memory counts it.
-        self._states = [_QueryState(rows * cols)]
-        extra["bytes_per_cell"] = (extra["jump_table_bytes_per_cell"] + NODE.itemsize
+        # One query's state, made here so that the build's memory counts it; a query on
+        # another thread meanwhile takes one of its own from the pool.
+        self._scratch = ScratchPool(_QueryState, rows * cols)
+        self._scratch.give(_QueryState(rows * cols))
+        extra["bytes_per_cell"] = (extra["jump_table_bytes_per_cell"] + NODE.itemsize + 8
                                    + extra.get("bounding_bytes_per_cell", 0))
         self._extra = extra
 
@@ -639,37 +651,48 @@ class JPSPlus(GridPlanner):
                     max_expansions: int) -> CellPlan:
         m = self._moves
         cols = m.cols
-        # A query on another thread meanwhile takes a state of its own (list.pop and
-        # append are atomic), so a shared planner stays safe to query.
+        source, target = start[0] * cols + start[1], goal[0] * cols + goal[1]
+        state = self._scratch.take()
         try:
-            state = self._states.pop()
-        except IndexError:
-            state = _QueryState(len(m.masks))
-        try:
-            status, cost, path, jumps, order, expanded, generated, pruned = jps_plus_search(
-                self._jump, m.masks, cols, m.offsets, m.drs, m.dcs,
-                start[0] * cols + start[1], goal[0] * cols + goal[1], max_expansions,
-                self._boxes, self.goal_bounding, state.nodes, state.epoch)
+            while True:
+                status, cost, cells, jumps, visited, expanded, generated, pruned = \
+                    jps_plus_search(self._jump, m.masks, cols, m.offsets, m.drs, m.dcs,
+                                    source, target, max_expansions, self._boxes,
+                                    self.goal_bounding, state.nodes, state.epoch,
+                                    state.order, state.stack, state.heap)
+                if status != GROW_CODE:
+                    break
+                state.grow()
         finally:
-            self._states.append(state)
-        visited = flat_to_cells(order[:expanded], cols)
+            self._scratch.give(state)
         extra: dict[str, Any] = {"pruned": int(pruned)} if self.goal_bounding else {}
-        if status != SOLVED_CODE:
-            return CellPlan(Status.from_code(status), np.empty((0, 2), np.int64), np.inf,
-                            int(expanded), int(generated), visited, extra)
-        jump_cells = flat_to_cells(jumps, cols)
-        jump_cells.setflags(write=False)
-        extra["jump_points"] = jump_cells
-        return CellPlan(Status.SOLVED, flat_to_cells(path, cols), float(cost), int(expanded),
-                        int(generated), visited, extra)
+        if status == SOLVED_CODE:
+            jumps.setflags(write=False)
+            extra["jump_points"] = jumps
+        return CellPlan.from_kernel(status, cells, cost, visited, expanded, generated, extra)
 
 
 class _QueryState:
     """One query's per-cell state (:data:`NODE` records) and its stamp counter, kept
-    between queries: allocating and freeing 16 bytes per cell for every query (the page
-    faults on first touch) costs as much as a whole JPS+ search on a 512 x 512 map, and
-    the stamps make clearing unnecessary."""
+    between queries in the planner's :class:`~gridbridge.planners.base.ScratchPool`, with
+    the search's buffers (expansion order, stack, open list): allocating and freeing 16
+    bytes per cell for every query (the page faults on first touch) costs as much as a whole
+    JPS+ search on a 512 x 512 map, and the stamps make clearing unnecessary. The buffers
+    are never grown inside the search (see :class:`~gridbridge.planners.base.SearchScratch`
+    for why): a query that fills one stops, :meth:`grow` doubles it, and the query runs
+    again."""
+
+    __slots__ = ("nodes", "epoch", "order", "stack", "heap")
 
     def __init__(self, n: int) -> None:
         self.nodes = np.zeros(n, NODE)
         self.epoch = np.zeros(1, np.int64)
+        self.order = np.empty(max(n, 1), np.int64)
+        self.stack = np.empty(256, np.int64)
+        self.heap = np.empty((1024, 3), np.float64)
+
+    def grow(self) -> None:
+        """Twice the room in ``stack`` and ``heap`` (for a query that ran out of it and
+        starts again)."""
+        self.stack = np.empty(2 * len(self.stack), np.int64)
+        self.heap = np.empty((2 * len(self.heap), 3), np.float64)

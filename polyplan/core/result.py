@@ -9,7 +9,7 @@ from __future__ import annotations
 import enum
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any, ClassVar
 
 import numpy as np
@@ -129,8 +129,12 @@ def frozen_points(values: Any, dims: int, name: str, dtype: type = np.float64) -
         given to a 2-D result would silently become other points).
     """
     if isinstance(values, np.ndarray) and values.dtype == dtype and values.ndim == 2 \
-            and values.shape[1] == dims and values.base is None and not values.flags.writeable:
-        return values
+            and values.shape[1] == dims:
+        if values.base is None and not values.flags.writeable:
+            return values
+        arr = values.copy()  # the right shape already: a plain copy, a third of np.array's
+        arr.setflags(write=False)
+        return arr
     arr = np.array(values, dtype=dtype)
     if arr.size == 0:
         arr = arr.reshape(0, dims)
@@ -138,6 +142,36 @@ def frozen_points(values: Any, dims: int, name: str, dtype: type = np.float64) -
         raise ValueError(f"{name} must be an (N, {dims}) array, got shape {arr.shape}")
     arr.setflags(write=False)
     return arr
+
+
+_FIELD_NAMES: dict[type, frozenset[str]] = {}
+
+
+def unchecked(cls: type, values: dict[str, Any]) -> Any:
+    """An instance of the frozen dataclass ``cls`` holding ``values`` (every field, by name)
+    as they are: no ``__init__``, no ``__post_init__``, no copies.
+
+    For a planner's own output on its hot path, where every value already is what
+    ``__post_init__`` would make of it (read-only arrays of the right shape and dtype that
+    nothing else refers to, a path of at least two points when solved): building a frozen
+    result field by field and re-checking it costs more than a small compiled search. The
+    instance is the ordinary public object (equality, repr, ``dataclasses.replace`` and
+    pickling behave as usual).
+
+    Raises
+    ------
+    TypeError
+        When ``values`` does not name exactly the fields of ``cls``.
+    """
+    names = _FIELD_NAMES.get(cls)
+    if names is None:
+        names = _FIELD_NAMES.setdefault(cls, frozenset(f.name for f in fields(cls)))
+    if values.keys() != names:
+        raise TypeError(f"{cls.__name__} needs exactly the fields {sorted(names)}, got "
+                        f"{sorted(values)}")
+    obj = object.__new__(cls)
+    obj.__dict__.update(values)
+    return obj
 
 
 def path_length(path: np.ndarray) -> float:

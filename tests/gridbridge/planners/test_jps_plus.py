@@ -344,11 +344,11 @@ def test_docstring_example_and_build_stats():
     assert res.stats.extra["jump_points"].tolist() == [[2, 0], [0, 0], [0, 4], [2, 4], [2, 3]]
     plain = JPSPlus(grid).build_stats.extra
     assert plain["goal_bounding"] is False and "bounding_s" not in plain
-    assert plain["jump_table_bytes_per_cell"] == 16 and plain["bytes_per_cell"] == 32
+    assert plain["jump_table_bytes_per_cell"] == 16 and plain["bytes_per_cell"] == 40
     bounded = JPSPlus(grid, goal_bounding=True)
     extra = bounded.build_stats.extra
     assert extra["bounding_searches"] == int(grid.free.sum()) == 11
-    assert extra["bounding_bytes_per_cell"] == 64 and extra["bytes_per_cell"] == 96
+    assert extra["bounding_bytes_per_cell"] == 64 and extra["bytes_per_cell"] == 104
     assert extra["bounding_s"] >= 0 and bounded.build_stats.time_s >= extra["bounding_s"]
     assert JPSPlus(grid).bounding_boxes is None
     assert "goal_bounding=True" in repr(bounded)
@@ -401,11 +401,11 @@ def test_budget_and_repeated_queries_give_the_same_answers():
         np.testing.assert_array_equal(again.cells, res.cells)
     # The per-cell state is reused with a stamp per query; when the stamps wrap, it is
     # cleared and the answers stay the same.
-    p._states[0].epoch[0] = 2**25 - 2
+    p._scratch[0].epoch[0] = 2**25 - 2
     for (s, g), res in zip(pairs, first):
         again = p.query(world(s), world(g))
         assert again.status is res.status and again.cost == res.cost
-    assert p._states[0].epoch[0] < 100
+    assert p._scratch[0].epoch[0] < 100
 
 
 def test_concurrent_queries_on_a_shared_planner():
