@@ -113,6 +113,11 @@ SCAN_ABOVE = 384
 # 1e-4, so its end lies more than 1e-8 of the extent (ten tolerances) past the edge's line.
 _MARGIN_TOLERANCES = 1e5
 
+# How far (in pseudo-angle) a shadow reaches past a vertex through which every ray enters
+# the obstacle: a thousand times the rounding of a direction, and far below the angle
+# (tolerance / extent) at which a segment could pass such a vertex on the free side.
+_HAIR = 1e-12
+
 
 class _Corners(NamedTuple):
     """What the search needs of the map beyond its edge index, built by the constructor."""
@@ -189,8 +194,8 @@ class _View(NamedTuple):
 
 
 class _Scan(NamedTuple):
-    """Scratch of the visibility scans of one query (reused from scan to scan; a scan
-    returns it, grown where it had to)."""
+    """Scratch of the visibility scans of one query (reused from scan to scan, and grown
+    by :func:`_grown_scan` when a scan runs out of room)."""
 
     events: np.ndarray  # the scan's heap of blocks, shadows and corners
     pa: np.ndarray  # shadow of piece i: the counter-clockwise arc from pa[i] ...
@@ -445,6 +450,16 @@ def _new_scan():
 
 
 @nb.njit(cache=True)
+def _grown_scan(sc):
+    """The scratch with twice the room in each buffer (a scan that ran out of room is run
+    again on it)."""
+    return _Scan(heap_grow(sc.events), _grown(sc.pa, 2 * sc.pa.shape[0]),
+                 _grown(sc.pb, 2 * sc.pb.shape[0]), _grown(sc.lo, 2 * sc.lo.shape[0]),
+                 _grown(sc.hi, 2 * sc.hi.shape[0]), _grown(sc.out, 2 * sc.out.shape[0]),
+                 sc.count)
+
+
+@nb.njit(cache=True)
 def _start_scanning(G, rings, mc, seg):
     """What a query needs once it scans: the graph with its vertex-to-node map and scan
     bounds, the cells and the scans' scratch."""
@@ -555,8 +570,11 @@ def _scan(view, rings, mc, cells, seg, margin, sc):
     then, anything behind it: along a ray ``f`` only grows), and what was reported up to
     ``view.done`` is not reported again.
 
-    Returns ``(number seen, least f left unseen or inf, scratch)``; the seen vertex ids are
-    ``scratch.out[:number]``.
+    Returns ``(number seen, least f left unseen or inf)``; the seen vertex ids are
+    ``sc.out[:number]``. A number of -1 means a buffer of ``sc`` ran out of room: run the
+    scan again on :func:`_grown_scan`'s copy. (The buffers are never grown inside the loop:
+    numba would then count references to every reassigned array on each pass, which costs
+    as much as the rest of the work on an event.)
     """
     ox, oy, ov, fx, fy, tx, ty = (view.ox, view.oy, view.ov, view.fx, view.fy, view.tx,
                                   view.ty)
@@ -627,8 +645,7 @@ def _scan(view, rings, mc, cells, seg, margin, sc):
         node, kind, nev = heap_pop(ev, nev)
         if kind == _PIECE:
             if nsh + 2 > lo.shape[0]:
-                lo = _grown(lo, 2 * lo.shape[0])
-                hi = _grown(hi, 2 * hi.shape[0])
+                return -1, nxt
             nsh = _add_arc(lo, hi, nsh, pa[node], pb[node])
             continue
         if kind == _ITEM:
@@ -643,7 +660,7 @@ def _scan(view, rings, mc, cells, seg, margin, sc):
                 hidden = _inside(lo, hi, nsh, th, th)
             if not hidden:
                 if nout == out.shape[0]:
-                    out = _grown(out, 2 * nout)
+                    return -1, nxt
                 out[nout] = node
                 nout += 1
             continue
@@ -695,7 +712,7 @@ def _scan(view, rings, mc, cells, seg, margin, sc):
                         if _arc_inside(lo, hi, nsh, c1, c2):
                             continue
                     if nev == ev.shape[0]:
-                        ev = heap_grow(ev)
+                        return -1, nxt
                     nev = heap_push(ev, nev, r2, _CELL, j * 32 + cl)
             if inner < 0:
                 break
@@ -732,10 +749,21 @@ def _scan(view, rings, mc, cells, seg, margin, sc):
             # Rays may graze a corner, or run on along a wall seen end-on, so a piece stops
             # short of such a vertex; through any other vertex a ray enters the obstacle,
             # so the pieces there join.
-            if t0 <= 0.0 and (is_corner[e] or _end_on(E, P[e], ox, oy, margin)):
-                t0 = margin / L
-            if t1 >= 1.0 and (is_corner[N[e]] or _end_on(E, N[e], ox, oy, margin)):
-                t1 = 1.0 - margin / L
+            # A ray through any other vertex enters the obstacle (the free side there is a
+            # wedge below pi), so the pieces there join; where the edge beyond casts no
+            # shadow (seen end-on: a ray runs along it to the vertex), the vertex's own
+            # direction must still be dark, so the arc reaches a hair past it.
+            hair0 = hair1 = 0.0
+            if t0 <= 0.0:
+                if is_corner[e]:
+                    t0 = margin / L
+                else:
+                    hair0 = _HAIR
+            if t1 >= 1.0:
+                if is_corner[N[e]]:
+                    t1 = 1.0 - margin / L
+                else:
+                    hair1 = _HAIR
             if t1 <= t0:
                 continue
             ux, uy = ax + t0 * ex - ox, ay + t0 * ey - oy
@@ -743,15 +771,19 @@ def _scan(view, rings, mc, cells, seg, margin, sc):
             a1, a2 = _ang(ux, uy), _ang(wx, wy)
             if ux * wy - uy * wx < 0.0:
                 a1, a2 = a2, a1
+                hair0, hair1 = hair1, hair0
+            a1 -= hair0
+            a2 += hair1
+            a1 += 4.0 if a1 < 0.0 else 0.0
+            a2 -= 4.0 if a2 >= 4.0 else 0.0
             if _arc_inside(lo, hi, nsh, a1, a2):
                 continue  # dark already: it can darken nothing more
             if npc == pa.shape[0]:
-                pa = _grown(pa, 2 * npc)
-                pb = _grown(pb, 2 * npc)
+                return -1, nxt
             pa[npc], pb[npc] = a1, a2
             due = math.sqrt(max(ux * ux + uy * uy, wx * wx + wy * wy)) + margin
             if nev == ev.shape[0]:
-                ev = heap_grow(ev)
+                return -1, nxt
             nev = heap_push(ev, nev, due * due, _PIECE, npc)
             npc += 1
         for q in range(cptr[k], cptr[k + 1]):
@@ -773,10 +805,10 @@ def _scan(view, rings, mc, cells, seg, margin, sc):
                                           V[N[ov], 0], V[N[ov], 1], tol):
                 continue
             if nev == ev.shape[0]:
-                ev = heap_grow(ev)
+                return -1, nxt
             nev = heap_push(ev, nev, d2, _ITEM, c)
     sc.count[0] += 1
-    return nout, nxt, _Scan(ev, pa, pb, lo, hi, out, sc.count)
+    return nout, nxt
 
 
 @nb.njit(cache=True, inline="always")
@@ -807,7 +839,11 @@ def _expand_by_scan(G, heap, size, u, key, fs, tx, ty, rings, mc, cells, seg, op
         done = G.done[u]
         upto = fu + 4.0 * (max(done, key) - fu)
     view = _View(G.x[u], G.y[u], G.vert[u], fx, fy, tx, ty, gu, done, upto)
-    k, nxt, sc = _scan(view, rings, mc, cells, seg, opts.margin, sc)
+    while True:
+        k, nxt = _scan(view, rings, mc, cells, seg, opts.margin, sc)
+        if k >= 0:
+            break
+        sc = _grown_scan(sc)
     G.done[u] = upto
     G.pend[u] = nxt
     if nxt < np.inf:

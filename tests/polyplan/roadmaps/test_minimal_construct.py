@@ -514,3 +514,25 @@ def test_property_equal_to_the_visibility_graph(k, seed, qseed, mode):
         assert res.status is ref.status is Status.SOLVED
         assert_same_length(res, ref, RTOL)
         assert_same_length(res, mc.query(t, s), RTOL)
+
+
+@requires_benchmarks
+def test_scans_report_few_hidden_corners_on_a_vectorised_room_map():
+    # Along a wall seen end-on, a ray that reaches a reflex vertex enters the obstacle there;
+    # the scans once let such rays through, so one corner in seven they reported on this
+    # map was hidden (302 of 1,994 line tests failed), each costing a blocked edge and a
+    # re-parenting. Now 16 of 1,708 fail.
+    from gridbridge import vectorize
+
+    pmap = vectorize(load_grid("room-32-32-4"))
+    scen = load_scenarios("room-32-32-4")
+    mc = MinimalConstruct(pmap, scan_above=0)
+    vg = polyplan.VisibilityGraph(pmap)
+    blocked = tests = 0
+    for i in np.random.default_rng(11).choice(len(scen), 60, replace=False):
+        s, t = scen[i].start_point, scen[i].goal_point
+        res = mc.query(s, t)
+        assert_same_length(res, vg.query(s, t), RTOL)
+        blocked += res.stats.extra["edges_blocked"]
+        tests += res.stats.extra["line_tests"]
+    assert tests > 1000 and blocked <= 0.03 * tests
