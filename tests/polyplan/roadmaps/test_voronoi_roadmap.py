@@ -158,15 +158,138 @@ def test_graph_follows_the_roadmap_conventions_and_carries_clearance():
 
 def test_default_resolution():
     office = get_map("shipped_office")
-    assert default_resolution(office) == pytest.approx(30 / 200)
-    # two obstacles 0.4 apart in a world of side 100: half that gap, not extent / 200
+    assert default_resolution(office) == pytest.approx(30 / 100)
+    # Coarser than extent / 20 is never used: the walls would not hold a connected diagram.
+    coarse = VoronoiRoadmap(office, resolution=1000.0)
+    assert coarse.build_stats.extra["resolution"] == pytest.approx(30 / 20)
+    assert "resolution=1000" in repr(coarse)
+    assert nx.number_connected_components(coarse.graph) == 1
+    # Two obstacles 0.4 apart in a world of side 100: the largest spacing is 1, yet the
+    # sampling adapts to the slot between them, which is in the diagram.
     pmap = polyplan.PolygonMap([(0, 0), (100, 0), (100, 100), (0, 100)],
                                [[(20, 20), (49.8, 20), (49.8, 80), (20, 80)],
                                 [(50.2, 20), (80, 20), (80, 80), (50.2, 80)]])
-    assert default_resolution(pmap) == pytest.approx(0.2)
+    assert default_resolution(pmap) == pytest.approx(1.0)
     vr = VoronoiRoadmap(pmap)
-    # the slot between them is in the diagram
+    assert vr.build_stats.extra["refinements"] == 0
     assert _max_deviation(np.array([[50.0, 30.0], [50.0, 70.0]]), _roadmap_lines(vr)) < 0.01
+
+
+# -- adaptive sampling ------------------------------------------------------------------------
+
+
+def _check_graph_against_shapely(pmap, vr, n_edges: int = 300) -> None:
+    """Every edge free (the exact predicate); clearances are shapely's distances."""
+    g = vr.graph
+    xy = _node_xy(vr)
+    edges = np.array(list(g.edges))
+    assert pmap.segments_free(xy[edges[:, 0]], xy[edges[:, 1]]).all()
+    bnd = pmap.free_space.boundary
+    clear = np.array([g.nodes[i]["clearance"] for i in range(len(xy))])
+    np.testing.assert_allclose(clear, shapely.distance(shapely.points(xy), bnd), atol=1e-9)
+    rng = np.random.default_rng(1)
+    pick = rng.choice(len(edges), min(n_edges, len(edges)), replace=False)
+    lines = shapely.linestrings(np.stack([xy[edges[pick, 0]], xy[edges[pick, 1]]], axis=1))
+    got = np.array([g.edges[int(u), int(v)]["clearance"] for u, v in edges[pick]])
+    np.testing.assert_allclose(got, shapely.distance(lines, bnd), atol=1e-9)
+    assert nx.number_connected_components(g) == len(pmap.components)
+
+
+@pytest.mark.parametrize("name", ["cluttered", "maze", "floor_plan"])
+def test_shipped_maps_roadmap_is_free_exact_and_whole(name):
+    pmap = polyplan.datasets.load(name)
+    vr = VoronoiRoadmap(pmap)
+    _check_graph_against_shapely(pmap, vr)
+    # The diagram came out whole at the first spacing: no stray piece from sparse samples.
+    assert vr.build_stats.extra["refinements"] == 0
+    assert vr.build_stats.extra["pruned_nodes"] == 0
+    pts = pmap.sample_free(12, seed=3)
+    for s, t in zip(pts[:6], pts[6:]):
+        s, t = tuple(s), tuple(t)
+        res = vr.query(s, t)
+        assert_path_valid(pmap, res, s, t)
+        assert_same_length(res, vr.query(t, s), 1e-9)
+
+
+def test_cluttered_needs_far_fewer_samples_than_uniform_spacing():
+    pmap = polyplan.datasets.load("cluttered")
+    vr = VoronoiRoadmap(pmap)
+    v = pmap.vertices
+    perimeter = float(np.hypot(*(v[pmap.vertex_next] - v).T).sum())
+    # A uniform spacing that puts two samples across the narrowest gap between two rings.
+    rings = [r for poly in pmap.free_space.geoms for r in (poly.exterior, *poly.interiors)]
+    _, gaps = shapely.STRtree(rings).query_nearest(rings, exclusive=True, return_distance=True)
+    uniform = perimeter / (float(gaps.min()) / 2)
+    assert vr.build_stats.extra["samples"] < 0.3 * uniform
+    # ... and no more than a few per largest spacing on top of the vertices
+    assert vr.build_stats.extra["samples"] < len(v) + 3 * perimeter / vr.resolution
+
+
+def test_parallel_slot_is_sampled_densely_and_its_clearance_kept():
+    # A slot 0.4 wide and 60 long in a world of side 100 (largest spacing 1). Between parallel
+    # walls every point of the mid line is a bottleneck, so the spacing there is 0.35 times
+    # the half-width, and the sampled ridges lose at most 0.35**2 / 16 of the clearance. One
+    # wall is thin (0.12), so its side is sampled by another rule and the samples of the two
+    # walls do not line up (at the free-space spacing they would lose 1/16).
+    pmap = polyplan.PolygonMap([(0, 0), (100, 0), (100, 100), (0, 100)],
+                               [[(20, 20), (49.8, 20), (49.8, 80), (20, 80)],
+                                [(50.2, 20), (50.32, 20), (50.32, 80), (50.2, 80)]])
+    vr = VoronoiRoadmap(pmap)
+    _check_graph_against_shapely(pmap, vr)
+    xy = _node_xy(vr)
+    clear = np.array([vr.graph.nodes[i]["clearance"] for i in range(len(xy))])
+    mid = (np.abs(xy[:, 0] - 50) < 0.2) & (xy[:, 1] > 25) & (xy[:, 1] < 75)
+    assert mid.sum() > 0.9 * 50 / (0.35 * 0.2)  # about one node per sample along a wall
+    assert clear[mid].min() >= 0.2 * (1 - 0.35**2 / 16) - 1e-12
+    assert clear[mid].max() <= 0.2 + 1e-12
+
+
+def test_bottleneck_between_a_corner_and_a_wall_is_exact():
+    # A wedge hangs from the ceiling with its tip 1 above the floor: the only way from left
+    # to right passes under the tip, with clearance exactly 0.5. The tip's foot on the floor
+    # is a sample, so the sampled diagram has that exact clearance, however sparse the rest.
+    pmap = polyplan.PolygonMap([(0, 0), (20, 0), (20, 10), (0, 10)],
+                               [[(6.2, 10), (10.37, 1), (14.5, 10)]])
+    for resolution in (None, 2.0):
+        vr = VoronoiRoadmap(pmap, resolution=resolution)
+        res = vr.query((2.0, 5.0), (18.0, 5.0))
+        assert_path_valid(pmap, res, (2.0, 5.0), (18.0, 5.0))
+        assert res.stats.extra["width"] == pytest.approx(0.5, abs=1e-9)
+        assert res.stats.extra["roadmap_clearance"] == pytest.approx(0.5, abs=1e-9)
+        assert _bottleneck(pmap, res.path[1], res.path[-2]) == pytest.approx(0.5, abs=1e-3)
+
+
+@pytest.mark.parametrize("pmap", [
+    # thin star spikes next to other obstacles: samples on one side of a spike would claim
+    # free space on the other side through it, unless its tip keeps them off
+    polyplan.random_world(46, seed=100, coverage=0.3),
+    # merged boxes leave acute free wedges, whose sides are a passage of their own
+    polyplan.random_world(43, seed=85, coverage=0.289, kinds=("box",)),
+], ids=["spikes", "wedges"])
+def test_sparse_samples_do_not_break_the_diagram(pmap):
+    vr = VoronoiRoadmap(pmap)
+    assert vr.build_stats.extra["refinements"] == 0
+    assert vr.build_stats.extra["pruned_nodes"] == 0
+    _check_graph_against_shapely(pmap, vr)
+
+
+def test_sampled_route_width_matches_the_erosion_oracle():
+    # The widest route between the two retraction points against the largest clearance c
+    # for which they stay joined in the free space eroded by c (shapely buffer).
+    pmap = polyplan.random_world(12, seed=4, size=50.0)
+    vr = VoronoiRoadmap(pmap)
+    pts = pmap.sample_free(40, seed=5)
+    ratios = []
+    for s, t in zip(pts[:20], pts[20:]):
+        res = vr.query(tuple(s), tuple(t))
+        assert res.ok
+        if res.stats.extra["start_link"] == "direct":
+            continue
+        best = _bottleneck(pmap, res.path[1], res.path[-2], iters=20)
+        ratios.append(res.stats.extra["width"] / best)
+    assert len(ratios) >= 8
+    assert np.median(ratios) >= 0.99 and min(ratios) >= 0.9
+    assert max(ratios) <= 1 + 1e-3  # no route is wider than the free space allows
 
 
 # -- queries ----------------------------------------------------------------------------------
