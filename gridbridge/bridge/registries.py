@@ -9,6 +9,7 @@ grid comparison and the bench harness all use it.
 
 from __future__ import annotations
 
+import os
 import time
 from collections.abc import Iterable
 
@@ -47,9 +48,21 @@ def planner_class(name: str) -> type:
                              f" (polygon maps) or {sorted(PLANNERS)} (grids)")
 
 
-def warm_up(classes: Iterable[type] = ()) -> dict[type, float]:
+#: A first query slower than this means numba is compiling, not loading from its cache.
+_COLD_S = 1.0
+
+
+def warm_up(classes: Iterable[type] = (), *, workers: int | None = None
+            ) -> dict[type, float]:
     """Build each planner class and answer one query on a tiny map, the first time in this
     process; returns the seconds each one's first query took (default: every grid planner).
+
+    When the first class turns out to be compiling (the first run after an install: numba's
+    cache is empty), the others are compiled in up to ``workers`` child processes at once
+    (default: the machine's cores, at most 4), each filling numba's cache for its classes,
+    and then loaded here from the cache: the first run waits about one core's share of the
+    compile time instead of all of it. With ``workers=1``, or when no child process can be
+    started, everything compiles here.
 
     Examples
     --------
@@ -57,10 +70,20 @@ def warm_up(classes: Iterable[type] = ()) -> dict[type, float]:
     >>> first[planner_class("astar")] >= 0.0
     True
     """
+    todo = [cls for cls in (classes or PLANNERS.values()) if cls not in _FIRST]
+    if todo:
+        _warm_here(todo[:1])
+        n = min(workers or os.cpu_count() or 1, 4, len(todo) - 1)
+        if _FIRST[todo[0]] > _COLD_S and n > 1:
+            _warm_in_children([cls.name for cls in todo[1:]], n)
+        _warm_here(todo[1:])
+    return {cls: _FIRST[cls] for cls in (classes or PLANNERS.values())}
+
+
+def _warm_here(classes: Iterable[type]) -> None:
     tiny_grid = OccupancyGrid(np.zeros((4, 4), bool))
     tiny_map = PolygonMap([(0, 0), (4, 0), (4, 4), (0, 4)], [[(1, 1), (3, 1), (3, 3), (1, 3)]])
-    out = {}
-    for cls in classes or PLANNERS.values():
+    for cls in classes:
         if cls not in _FIRST:
             t0 = time.perf_counter()
             try:
@@ -69,5 +92,23 @@ def warm_up(classes: Iterable[type] = ()) -> dict[type, float]:
             except PolyplanError:
                 pass  # the timed run reports what this planner makes of the real map
             _FIRST[cls] = time.perf_counter() - t0
-        out[cls] = _FIRST[cls]
-    return out
+
+
+def _warm_in_children(names: list[str], workers: int) -> bool:
+    """Compile the named planners' kernels into numba's cache from ``workers`` child
+    processes, one class per task; whether they all finished. A failure here only costs
+    time: the caller then compiles what is missing itself."""
+    import concurrent.futures
+    import multiprocessing
+
+    try:
+        with concurrent.futures.ProcessPoolExecutor(
+                workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+            return all(pool.map(_warm_by_name, names))
+    except Exception:  # noqa: BLE001 - any failure falls back to compiling in-process
+        return False
+
+
+def _warm_by_name(name: str) -> bool:
+    _warm_here([planner_class(name)])
+    return True
