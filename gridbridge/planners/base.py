@@ -37,7 +37,7 @@ from polyplan.core import (
     check_int,
     check_type,
 )
-from polyplan.core.result import BuildStats, frozen_points, unchecked
+from polyplan.core.result import GROW_CODE, BuildStats, frozen_points, unchecked
 from polyplan.kernels.paths import trace_parents
 
 __all__ = ["GridPlanResult", "GridPlanner", "FieldPlanner", "CellPlan", "PLANNERS", "register",
@@ -79,7 +79,6 @@ def next_epoch(stamp, epoch):
 #: The code a compiled search returns when its open list (or stack) ran out of room: the
 #: caller grows the scratch (:meth:`SearchScratch.grow`) and runs the query again. Never a
 #: query's status (:class:`~polyplan.Status` has codes 0-2 only).
-GROW_CODE = 3
 
 
 class SearchScratch:

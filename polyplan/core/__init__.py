@@ -14,6 +14,7 @@ from polyplan.core.planner import Plan, Planner, PlannerBase
 from polyplan.core.registry import Registry
 from polyplan.core.result import (
     BUDGET_CODE,
+    GROW_CODE,
     NO_PATH_CODE,
     SOLVED_CODE,
     BuildStats,
@@ -23,6 +24,7 @@ from polyplan.core.result import (
     path_length,
 )
 from polyplan.core.validation import (
+    as_xy,
     check_budget,
     check_choice,
     check_flag,
@@ -37,6 +39,7 @@ from polyplan.core.validation import (
 
 __all__ = [
     "BUDGET_CODE",
+    "GROW_CODE",
     "NO_PATH_CODE",
     "SOLVED_CODE",
     "BuildStats",
@@ -48,6 +51,7 @@ __all__ = [
     "Registry",
     "SearchStats",
     "Status",
+    "as_xy",
     "check_budget",
     "check_choice",
     "check_flag",

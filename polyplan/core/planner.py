@@ -63,6 +63,9 @@ class Plan:
         The search's counters.
     extra : dict
         Planner-specific counters for :attr:`~polyplan.SearchStats.extra`.
+    length : float or None
+        Set only by :meth:`from_kernel`: the length of a finished ``path``, which the result
+        then takes as it is.
     """
 
     status: Status
@@ -70,6 +73,19 @@ class Plan:
     expansions: int = 0
     generated: int = 0
     extra: dict[str, Any] = field(default_factory=dict)
+    length: float | None = None
+
+    @classmethod
+    def from_kernel(cls, path: np.ndarray, length: float, expansions: int, generated: int,
+                    extra: dict[str, Any]) -> Plan:
+        """A solved plan whose path a compiled kernel finished for this query.
+
+        ``path`` must be the kernel's own new float64 array of shape (N, 2), N >= 2, that
+        nothing else refers to, already starting at the exact start and ending at the exact
+        goal, and ``length`` its length: the result keeps both as they are (no copy, no
+        re-measuring), which on a query of a few microseconds is much of the cost.
+        """
+        return cls(Status.SOLVED, path, expansions, generated, extra, float(length))
 
     @classmethod
     def straight(cls, start: np.ndarray, goal: np.ndarray, **extra: Any) -> Plan:

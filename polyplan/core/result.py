@@ -17,11 +17,14 @@ import numpy as np
 from polyplan.errors import NoPathError
 
 __all__ = ["Status", "SearchStats", "BuildStats", "PlanResult", "path_length", "SOLVED_CODE",
-           "NO_PATH_CODE", "BUDGET_CODE"]
+           "NO_PATH_CODE", "BUDGET_CODE", "GROW_CODE"]
 
 #: The status codes compiled kernels return (they cannot return an enum); the one table
 #: between them and :class:`Status` is :meth:`Status.from_code` / :attr:`Status.code`.
 SOLVED_CODE, NO_PATH_CODE, BUDGET_CODE = 0, 1, 2
+#: What a compiled search returns when a buffer it was given (its open list) ran out of room:
+#: its caller gives it a larger one and runs it again. Never a query's status.
+GROW_CODE = 3
 
 
 class Status(enum.Enum):

@@ -31,7 +31,7 @@ import numpy as np
 from polyplan.errors import InvalidOptionError, InvalidQueryError
 
 __all__ = ["check_flag", "check_choice", "check_int", "check_number", "check_pair",
-           "check_points", "check_type", "check_budget", "check_xy", "option_error"]
+           "check_points", "check_type", "check_budget", "check_xy", "as_xy", "option_error"]
 
 
 def option_error(name: str, requirement: str, value: Any, fix: str = "") -> InvalidOptionError:
@@ -121,6 +121,42 @@ def check_budget(max_expansions: Any) -> int:
     return min(int(max_expansions), 2**62)
 
 
+#: Number types whose values a query point's pair holds as they are (bool, a subclass of int,
+#: goes the general way, which takes it too).
+_PLAIN_NUMBERS = frozenset((float, int, np.float64))
+
+
+def as_xy(point: Any) -> np.ndarray | None:
+    """A query point as a float array of shape (2,), or None unless it is a pair of finite
+    numbers (:func:`check_xy` without the error).
+
+    Examples
+    --------
+    >>> as_xy((1, 2.5)).tolist(), as_xy((1, float("nan")))
+    ([1.0, 2.5], None)
+    """
+    tp = type(point)
+    if tp is tuple or tp is list:
+        # A plain pair of numbers, the usual query point: a tenth of the array route.
+        if len(point) == 2:
+            x, y = point
+            if type(x) in _PLAIN_NUMBERS and type(y) in _PLAIN_NUMBERS:
+                x, y = float(x), float(y)
+                if math.isfinite(x) and math.isfinite(y):
+                    return np.array((x, y))
+                return None
+    elif tp is np.ndarray and point.shape == (2,) and point.dtype == np.float64:
+        x, y = point.tolist()
+        return point.reshape(-1) if math.isfinite(x) and math.isfinite(y) else None
+    try:
+        p = np.asarray(point, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        return None
+    if p.shape != (2,) or not np.isfinite(p).all():
+        return None
+    return p
+
+
 def check_xy(point: Any, role: str = "point") -> np.ndarray:
     """A query point as a float array of shape (2,).
 
@@ -130,11 +166,8 @@ def check_xy(point: Any, role: str = "point") -> np.ndarray:
         Unless ``point`` is a pair of finite numbers; the message names the ``role``
         (``"start"``, ``"goal"``).
     """
-    try:
-        p = np.asarray(point, dtype=float).reshape(-1)
-    except (TypeError, ValueError):
-        p = np.empty(0)
-    if p.shape != (2,) or not np.isfinite(p).all():
+    p = as_xy(point)
+    if p is None:
         raise InvalidQueryError(f"{role} must be a pair of finite numbers (x, y), got "
                                 f"{point!r:.120}")
     return p

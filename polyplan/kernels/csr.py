@@ -17,10 +17,10 @@ import math
 import numba as nb
 import numpy as np
 
-from polyplan.core.result import BUDGET_CODE, NO_PATH_CODE, SOLVED_CODE
-from polyplan.kernels.heap import heap_new, heap_pop, heap_push, heap_room
+from polyplan.core.result import BUDGET_CODE, GROW_CODE, NO_PATH_CODE, SOLVED_CODE
+from polyplan.kernels.heap import heap_new, heap_pop, heap_push
 
-__all__ = ["csr_from_edges", "best_first"]
+__all__ = ["csr_from_edges", "best_first", "search_capacity"]
 
 
 def csr_from_edges(n: int, src: np.ndarray, dst: np.ndarray,
@@ -60,8 +60,9 @@ def _xy(base, extra, v):
     return extra.pos[v - nb_, 0], extra.pos[v - nb_, 1]
 
 
-# Inlined: a compiled call that returns the heap array costs reference counting on every
-# expansion (measured: a third of the search time on a 35k-node portal graph).
+# Inlined, and it never replaces the heap: a heap variable reassigned inside the search
+# loop costs reference counting on every expansion (measured: a third of the search time on
+# a 35k-node portal graph). A full heap stops the search with GROW_CODE instead.
 @nb.njit(cache=True, inline="always")
 def _relax(u, gu, lo, hi, indices, weights, g, parent, closed, heap, size, tx, ty, base,
            extra, use_h):
@@ -72,22 +73,23 @@ def _relax(u, gu, lo, hi, indices, weights, g, parent, closed, heap, size, tx, t
             continue
         gv = gu + weights[q]
         if gv < g[v]:
+            if size == heap.shape[0]:
+                return size, pushed, True
             g[v] = gv
             parent[v] = u
             h = 0.0
             if use_h:
                 vx, vy = _xy(base, extra, v)
                 h = math.hypot(vx - tx, vy - ty)
-            heap = heap_room(heap, size)
             size = heap_push(heap, size, gv + h, gv, v)
             pushed += 1
-    return heap, size, pushed
+    return size, pushed, False
 
 
 @nb.njit(cache=True)
-def best_first(base, extra, source, target, use_h, max_exp):
+def best_first(base, extra, source, target, use_h, max_exp, capacity):
     """A* (``use_h``: Euclidean distance to ``target``) or Dijkstra from ``source`` over a
-    base graph and an overlay.
+    base graph and an overlay, with an open list of ``capacity`` entries.
 
     With ``target < 0`` it runs until the open list is empty (the full distance field).
     Edge weights must be at least the Euclidean distance of their ends for A* to be exact.
@@ -96,7 +98,10 @@ def best_first(base, extra, source, target, use_h, max_exp):
     -------
     g, parent, expansions, generated, code
         Costs (``inf`` where unreached), parents (-1 at the source and unreached ids), the
-        counters, and the status code (:data:`~polyplan.core.result.SOLVED_CODE`, ...).
+        counters, and the status code (:data:`~polyplan.core.result.SOLVED_CODE`, ...), or
+        :data:`~polyplan.core.result.GROW_CODE` when the open list ran out of room: then
+        nothing else is meaningful, and the caller runs the search again with more
+        (:func:`search_capacity` gives the first capacity to try).
     """
     nbase = base.pos.shape[0]
     n = nbase + extra.pos.shape[0]
@@ -107,7 +112,7 @@ def best_first(base, extra, source, target, use_h, max_exp):
     if target >= 0:
         tx, ty = _xy(base, extra, target)
     g[source] = 0.0
-    heap = heap_new(64)
+    heap = heap_new(capacity)
     size = heap_push(heap, 0, 0.0, 0.0, source)
     expansions = 0
     generated = 1
@@ -125,12 +130,22 @@ def best_first(base, extra, source, target, use_h, max_exp):
             code = BUDGET_CODE
             break
         if u < nbase:
-            heap, size, p = _relax(u, gu, base.indptr[u], base.indptr[u + 1], base.indices,
+            size, p, full = _relax(u, gu, base.indptr[u], base.indptr[u + 1], base.indices,
                                    base.weights, g, parent, closed, heap, size, tx, ty, base,
                                    extra, use_h)
             generated += p
-        heap, size, p = _relax(u, gu, extra.indptr[u], extra.indptr[u + 1], extra.indices,
+            if full:
+                return g, parent, expansions, generated, GROW_CODE
+        size, p, full = _relax(u, gu, extra.indptr[u], extra.indptr[u + 1], extra.indices,
                                extra.weights, g, parent, closed, heap, size, tx, ty, base,
                                extra, use_h)
         generated += p
+        if full:
+            return g, parent, expansions, generated, GROW_CODE
     return g, parent, expansions, generated, code
+
+
+def search_capacity(base, extra) -> int:
+    """The open list a search over ``base`` and ``extra`` gets first: room for every node
+    once (lazy deletion can hold a node more than once, which then costs a rerun)."""
+    return max(64, base.pos.shape[0] + extra.pos.shape[0] + 16)

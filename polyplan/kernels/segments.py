@@ -27,8 +27,8 @@ from typing import NamedTuple
 import numba as nb
 import numpy as np
 
-__all__ = ["SegmentArrays", "build_edge_grid", "first_blocking_edge", "segment_blocked",
-           "segments_free"]
+__all__ = ["SegmentArrays", "build_edge_grid", "edge_blocks", "first_blocking_edge",
+           "segment_blocked", "segments_free"]
 
 
 class SegmentArrays(NamedTuple):
@@ -75,7 +75,12 @@ def _ray_enters(cx, cy, px, py, dx, dy, rx, ry, tol):
 
 
 @nb.njit(cache=True)
-def _edge_blocks(ax, ay, bx, by, L, cx, cy, dx, dy, px, py, tol):
+def edge_blocks(ax, ay, bx, by, L, cx, cy, dx, dy, px, py, tol):
+    """Whether boundary edge ``c -> d`` (``p`` the vertex before ``c`` on its ring) blocks
+    the segment ``a -> b`` of length ``L``: a proper crossing, the segment entering the
+    obstacle through vertex ``c``, or an end of the segment inside the edge with the rest of
+    it on the obstacle's side; touching within ``tol`` is free. The one predicate behind every
+    segment test here."""
     ux, uy = bx - ax, by - ay
     s1 = (ux * (cy - ay) - uy * (cx - ax)) / L
     s2 = (ux * (dy - ay) - uy * (dx - ax)) / L
@@ -153,8 +158,8 @@ def _cell_first_blocker(seg, k, ax, ay, bx, by, L):
     E = seg.edges
     for q in range(seg.start[k], seg.start[k + 1]):
         e = seg.items[q]
-        if _edge_blocks(ax, ay, bx, by, L, E[e, 0], E[e, 1], E[e, 2], E[e, 3],
-                        E[e, 4], E[e, 5], seg.tol):
+        if edge_blocks(ax, ay, bx, by, L, E[e, 0], E[e, 1], E[e, 2], E[e, 3],
+                       E[e, 4], E[e, 5], seg.tol):
             return e
     return -1
 

@@ -30,11 +30,13 @@ from typing import Any, ClassVar
 import numba as nb
 import numpy as np
 
-from polyplan.core import BuildStats, Plan, Status, check_int
+from polyplan.core import BuildStats, Plan, check_int
+from polyplan.kernels.paths import end_path
 from polyplan.kernels.segments import segment_blocked
 from polyplan.maps import PolygonMap
 from polyplan.meshes.mesh_planner import MeshPlanner
 from polyplan.meshes.navmesh import NavMesh
+from polyplan.meshes.point_location import locate_point
 from polyplan.planning import register
 from polyplan.roadmaps.goal_field import GoalField
 
@@ -42,15 +44,18 @@ __all__ = ["MeshRefinement"]
 
 
 @nb.njit(cache=True)
-def _refine(sx, sy, cand, pos, D, pred, k, gx, gy, seg, chain):
-    """The refined vertex sequence from ``s``: returns ``(first, m, tests)`` where the path is
-    ``s``, ``pos[chain[first:m]]``, the goal (the straight segment when ``first == m``, as
-    when the start sees the goal); ``m == -1`` when no candidate reaches the goal.
+def _refine(sx, sy, cand, pos, D, pred, gx, gy, seg):
+    """The refined path from ``s`` to the goal (graph id ``k = len(pos)``, at ``(gx, gy)``):
+    returns ``((path, length), tests, straight)``; ``path`` is empty when no candidate
+    reaches the goal.
 
     ``cand`` are the graph nodes at the corners of the start's cell; ``pred`` walks a node's
-    shortest path to the goal (id ``k``)."""
+    shortest path to the goal. The path is ``s``, the nodes from the last one ``s`` sees
+    along the best candidate's sequence, the goal (the straight segment when ``s`` sees the
+    goal)."""
+    k = pos.shape[0]
     if not segment_blocked(seg, sx, sy, gx, gy):
-        return 0, 0, 1
+        return end_path(sx, sy, pos, pred, k, gx, gy), 1, True
     best = np.inf
     a = -1
     for i in range(cand.shape[0]):
@@ -63,26 +68,37 @@ def _refine(sx, sy, cand, pos, D, pred, k, gx, gy, seg, chain):
             best = f
             a = c
     if a < 0:
-        return 0, -1, 1
-    m = 0
-    u = a
-    while u != k and m < chain.shape[0]:
-        chain[m] = u
-        m += 1
-        u = pred[u]
+        return (np.empty((0, 2)), np.inf), 1, False
     # Walk on while the start sees the next vertex (the goal after the last one).
-    first = 0
+    u = a
     tests = 0
-    while first < m:
-        if first + 1 < m:
-            nx, ny = pos[chain[first + 1], 0], pos[chain[first + 1], 1]
-        else:
-            nx, ny = gx, gy
+    for _ in range(k):
+        v = pred[u]
         tests += 1
-        if segment_blocked(seg, sx, sy, nx, ny):
+        if v == k:
+            if not segment_blocked(seg, sx, sy, gx, gy):
+                u = k
             break
-        first += 1
-    return first, m, tests
+        if segment_blocked(seg, sx, sy, pos[v, 0], pos[v, 1]):
+            break
+        u = v
+    return end_path(sx, sy, pos, pred, u, gx, gy), tests, u == k
+
+
+@nb.njit(cache=True)
+def _answer(sx, sy, x0, y0, inv_w, inv_h, nx, ny, ptr, bcells, vertices, flat, start, tol,
+            cell_ptr, cell_nodes, pos, D, pred, gx, gy, seg):
+    """A whole query after the checks: ``(start cell, path, length, tests, generated)``;
+    the cell is -1 when no cell holds the start, the path empty when the exact field must
+    answer (see the module)."""
+    cs = locate_point(x0, y0, inv_w, inv_h, nx, ny, ptr, bcells, vertices, flat, start, tol,
+                      sx, sy)
+    if cs < 0:
+        return cs, np.empty((0, 2)), np.inf, 0, 0
+    cand = cell_nodes[cell_ptr[cs]:cell_ptr[cs + 1]]
+    (path, length), tests, straight = _refine(sx, sy, cand, pos, D, pred, gx, gy, seg)
+    # The straight segment generates nothing; a refined path came from the corners.
+    return cs, path, length, tests, 0 if straight else cand.shape[0]
 
 
 @register
@@ -151,6 +167,10 @@ class MeshRefinement(MeshPlanner):
             ptr.append(len(nodes))
         self._cell_ptr = np.array(ptr, dtype=np.int64)
         self._cell_nodes = np.array(nodes, dtype=np.int64)
+        # What the query kernel reads, looked up once: a query is a few microseconds.
+        self._locator = self.mesh.locator
+        self._pos = vg.arrays.pos
+        self._seg = pmap.segment_index.arrays
         self.build_stats = BuildStats.since(t0, nodes=vg.arrays.n,
                                             edges=self.field.build_stats.edges,
                                             cells=self.mesh.n_cells)
@@ -162,29 +182,23 @@ class MeshRefinement(MeshPlanner):
         # The goal is checked by its field (when it is built; a cached goal is the same
         # floats), and a goal in the start's cell is in sight: only the start is located.
         entry, cached = self.field._field_of(t)
-        cs = int(self.mesh.locate(s)[0])
+        loc = self._locator
+        pos = self._pos
+        sx, sy = s.tolist()
+        gx, gy = t.tolist()
+        cs, path, length, tests, generated = _answer(
+            sx, sy, loc.x0, loc.y0, loc.inv_w, loc.inv_h, loc.nx, loc.ny, loc.ptr,
+            loc.cells, loc.vertices, loc.flat, loc.start, loc.tol, self._cell_ptr,
+            self._cell_nodes, pos, entry.arrays.D, entry.pred, gx, gy, self._seg)
         if cs < 0:
             # In no cell: this raises, and asks the map to say where the start lies.
             self.mesh.locate_ends(s, t, self.pmap)
-        extra: dict[str, Any] = {"field_cached": cached, "start_cell": cs, "fallback": False}
-        fa = entry.arrays
-        vg = self.field._vg
-        cand = self._cell_nodes[self._cell_ptr[cs]:self._cell_ptr[cs + 1]]
-        # A query's own scratch: the planner never changes but for the fields' cache.
-        chain = np.empty(vg.arrays.n + 1, np.int64)
-        first, m, tests = _refine(float(s[0]), float(s[1]), cand, vg.arrays.pos, fa.D,
-                                  entry.pred, vg.arrays.n, fa.gx, fa.gy,
-                                  self.pmap.segment_index.arrays, chain)
-        extra["visibility_checks"] = int(tests)
-        if m < 0:
+        extra: dict[str, Any] = {"field_cached": cached, "start_cell": cs, "fallback": False,
+                                 "visibility_checks": tests}
+        if len(path) == 0:
             exact = self.field._plan(s, t, budget)
             extra["fallback"] = True
             extra["visibility_checks"] = exact.extra.get("visibility_checks", 0)
-            return Plan(exact.status, exact.path, exact.expansions, exact.generated, extra)
-        if first == m:
-            return Plan.straight(s, t, **extra)
-        pts = vg.arrays.pos[chain[first:m]]
-        if pts[0, 0] == s[0] and pts[0, 1] == s[1]:
-            pts = pts[1:]  # the start is that corner itself
-        path = np.concatenate([s.reshape(1, 2), pts, t.reshape(1, 2)])
-        return Plan(Status.SOLVED, path, 0, int(len(cand)), extra)
+            return Plan(exact.status, exact.path, exact.expansions, exact.generated, extra,
+                        exact.length)
+        return Plan.from_kernel(path, length, 0, generated, extra)

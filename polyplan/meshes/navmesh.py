@@ -505,7 +505,9 @@ class NavMesh:
     # -- point location -------------------------------------------------------------------
 
     @cached_property
-    def _locator(self) -> Locator:
+    def locator(self) -> Locator:
+        """The compiled point-location structure (:mod:`~polyplan.meshes.point_location`), built
+        on first use."""
         return build_locator(self.vertices, self._flat, self._start, self.tolerance)
 
     @cached_property
@@ -537,11 +539,11 @@ class NavMesh:
         >>> mesh.locate([(2.0, 2.0), (-5.0, 0.0)]).tolist()[1]
         -1
         """
-        return locate_points(self._locator, _points(points))[0]
+        return locate_points(self.locator, _points(points))[0]
 
     def locate_all(self, points: Any) -> tuple[np.ndarray, list[list[int]]]:
         """Like :meth:`locate`, plus the list of every cell holding each point."""
-        best, ptr, hits = locate_points(self._locator, _points(points))
+        best, ptr, hits = locate_points(self.locator, _points(points))
         found = hits.tolist()
         bounds = ptr.tolist()
         return best, [found[a:b] for a, b in zip(bounds[:-1], bounds[1:])]
@@ -621,7 +623,7 @@ class NavMesh:
         """Build the table that point location reads (the bucket grid of
         :mod:`polyplan.meshes.point_location`) now rather than on first use; returns the
         mesh. A planner calls it in its constructor, so that no query builds anything."""
-        _ = self._locator
+        _ = self.locator
         return self
 
     @classmethod

@@ -28,7 +28,7 @@ from typing import NamedTuple
 import numba as nb
 import numpy as np
 
-__all__ = ["Locator", "build_locator", "locate_points"]
+__all__ = ["Locator", "build_locator", "locate_points", "locate_point"]
 
 # Relative error bound of a 2-D orientation determinant in doubles (Shewchuk's first
 # static filter, rounded up): below it the sign is not known, and the point counts as on
@@ -139,6 +139,36 @@ def _near(vertices, flat, lo, hi, px, py, tol):
     return False
 
 
+@nb.njit(cache=True, inline="always")
+def _bucket(x0, y0, inv_w, inv_h, nx, ny, px, py):
+    """The bucket of point ``(px, py)``, -1 outside the grid."""
+    fx = (px - x0) * inv_w
+    fy = (py - y0) * inv_h
+    if fx >= 0.0 and fy >= 0.0 and fx < nx + 1e-9 and fy < ny + 1e-9:
+        return min(int(fy), ny - 1) * nx + min(int(fx), nx - 1)
+    return -1
+
+
+@nb.njit(cache=True)
+def locate_point(x0, y0, inv_w, inv_h, nx, ny, ptr, bcells, vertices, flat, start, tol,
+                 px, py):
+    """The smallest cell holding one point, -1 for none: ``best`` of :func:`locate_points`,
+    for a kernel that locates its own point (a :class:`Locator`'s fields, then the point)."""
+    b = _bucket(x0, y0, inv_w, inv_h, nx, ny, px, py)
+    if b < 0:
+        return -1
+    # The bucket lists its cells in increasing order, so the first hit is the smallest.
+    for j in range(ptr[b], ptr[b + 1]):
+        c = bcells[j]
+        if _holds(vertices, flat, start[c], start[c + 1], px, py):
+            return c
+    for j in range(ptr[b], ptr[b + 1]):
+        c = bcells[j]
+        if _near(vertices, flat, start[c], start[c + 1], px, py, tol):
+            return c
+    return -1
+
+
 @nb.njit(cache=True)
 def _locate(x0, y0, inv_w, inv_h, nx, ny, ptr, bcells, vertices, flat, start, tol, pts):
     n = pts.shape[0]
@@ -148,10 +178,8 @@ def _locate(x0, y0, inv_w, inv_h, nx, ny, ptr, bcells, vertices, flat, start, to
     k = 0
     for i in range(n):
         px, py = pts[i, 0], pts[i, 1]
-        fx = (px - x0) * inv_w
-        fy = (py - y0) * inv_h
-        if fx >= 0.0 and fy >= 0.0 and fx < nx + 1e-9 and fy < ny + 1e-9:
-            b = min(int(fy), ny - 1) * nx + min(int(fx), nx - 1)
+        b = _bucket(x0, y0, inv_w, inv_h, nx, ny, px, py)
+        if b >= 0:
             first = k
             for pass_ in range(2):
                 for j in range(ptr[b], ptr[b + 1]):

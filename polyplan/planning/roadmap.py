@@ -20,8 +20,8 @@ from typing import NamedTuple
 import networkx as nx
 import numpy as np
 
-from polyplan.core.result import Status
-from polyplan.kernels.csr import best_first, csr_from_edges
+from polyplan.core.result import GROW_CODE, Status
+from polyplan.kernels.csr import best_first, csr_from_edges, search_capacity
 from polyplan.kernels.paths import trace_parents
 
 __all__ = [
@@ -286,6 +286,18 @@ def _extra(base: RoadmapArrays, overlay: Overlay | None) -> RoadmapArrays:
     return overlay.arrays()
 
 
+def _best_first(base: RoadmapArrays, extra: RoadmapArrays, source: int, target: int,
+                use_h: bool, max_exp: int) -> tuple:
+    """:func:`~polyplan.kernels.csr.best_first`, run again on a larger open list until it
+    has room enough (rare: it starts with room for every node once)."""
+    capacity = search_capacity(base, extra)
+    while True:
+        out = best_first(base, extra, source, target, use_h, max_exp, capacity)
+        if out[4] != GROW_CODE:
+            return out
+        capacity *= 4
+
+
 def search(
     base: RoadmapArrays,
     source: int,
@@ -315,9 +327,10 @@ def search(
     -------
     SearchOutcome
     """
-    g, parent, exp, gen, code = best_first(base, _extra(base, overlay), int(source),
-                                           int(target), bool(heuristic),
-                                           -1 if max_expansions is None else int(max_expansions))
+    g, parent, exp, gen, code = _best_first(base, _extra(base, overlay), int(source),
+                                            int(target), bool(heuristic),
+                                            -1 if max_expansions is None else
+                                            int(max_expansions))
     status = Status.from_code(code)
     if status is not Status.SOLVED:
         return SearchOutcome(status, [], math.inf, int(exp), int(gen))
@@ -333,5 +346,5 @@ def distances_from(base: RoadmapArrays, source: int, *,
     -------
     ndarray of shape (n + k,)
     """
-    g, _, _, _, _ = best_first(base, _extra(base, overlay), int(source), -1, False, -1)
+    g, _, _, _, _ = _best_first(base, _extra(base, overlay), int(source), -1, False, -1)
     return g

@@ -14,9 +14,11 @@ node on its shortest path. A query from a start ``s`` is then
 
 The minimum is found without testing every node: ``|s - v| + D(v)`` is a lower bound of the
 path through ``v`` whether ``v`` is visible or not, so the candidates are taken in increasing
-order of it (a binary heap in a compiled kernel) and the first visible one is the answer. The
-candidates, the distances and hence the lengths are those of the visibility graph's own query,
-so the answer is the exact optimum.
+order of it and the first visible one is the answer. A compiled kernel takes them in rounds of
+a growing bound, reading only the spatial buckets of nodes that the bound leaves room for, and
+tests a candidate first against the few edges that blocked the ones before it (most hidden
+candidates hide behind the same obstacle). The candidates, the distances and hence the lengths
+are those of the visibility graph's own query, so the answer is the exact optimum.
 
 :func:`shortest_path_map` labels free space by the last vertex a shortest path visits before
 the goal, on a raster of sample points, and returns the labelled regions as polygons.
@@ -43,9 +45,15 @@ from polyplan.core import (
     check_number,
     option_error,
 )
+from polyplan.core.validation import as_xy
 from polyplan.kernels.geometry import tangent_at
-from polyplan.kernels.heap import heap_new, heap_pop, heap_push, heap_room, heap_top
-from polyplan.kernels.segments import segment_blocked
+from polyplan.kernels.paths import end_path
+from polyplan.kernels.segments import (
+    SegmentArrays,
+    edge_blocks,
+    first_blocking_edge,
+    segment_blocked,
+)
 from polyplan.kernels.visibility import visible_from
 from polyplan.maps import PolygonMap
 from polyplan.planning import PolygonPlanner, register
@@ -109,86 +117,200 @@ def _last_before_goal(pred, k):
     return last
 
 
-@nb.njit(cache=True)
-def _chain(pred, a, k):
-    """The node ids from ``a`` along ``pred`` to the last one before the goal (id ``k``)."""
-    n = 1
-    u = a
-    while pred[u] != k:
-        u = pred[u]
-        n += 1
-    out = np.empty(n, np.int64)
-    u = a
-    for i in range(n):
-        out[i] = u
-        u = pred[u]
-    return out
+#: Graph nodes per spatial bucket of a field's candidates (see :func:`_best_node`): fewer
+#: make more buckets to scan, more make looser bucket bounds.
+_BUCKET_NODES = 8
+
+
+def _buckets(pos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A uniform grid of about ``len(pos) / _BUCKET_NODES`` square-ish buckets over the graph
+    nodes: ``(bucket of each node, box (x0, y0, x1, y1) of each bucket's nodes)`` (an empty
+    bucket's box is never read)."""
+    k = len(pos)
+    if k == 0:
+        return np.zeros(0, np.int64), np.zeros((1, 4))
+    lo, hi = pos.min(axis=0), pos.max(axis=0)
+    w, h = max(hi[0] - lo[0], 1e-12), max(hi[1] - lo[1], 1e-12)
+    cells = max(1, k // _BUCKET_NODES)
+    nx = max(1, min(cells, int(round(math.sqrt(cells * w / h)))))
+    ny = max(1, cells // nx)
+    ix = np.minimum(((pos[:, 0] - lo[0]) * (nx / w)).astype(np.int64), nx - 1)
+    iy = np.minimum(((pos[:, 1] - lo[1]) * (ny / h)).astype(np.int64), ny - 1)
+    bucket = iy * nx + ix
+    box = np.empty((nx * ny, 4))
+    box[:, :2], box[:, 2:] = np.inf, -np.inf
+    np.minimum.at(box[:, :2], bucket, pos)
+    np.maximum.at(box[:, 2:], bucket, pos)
+    return bucket, box
 
 
 class _FieldArrays(NamedTuple):
-    """One goal's field as the query kernel reads it."""
+    """One goal's field as the query kernel reads it.
+
+    The reachable nodes are grouped by spatial bucket and, within a bucket, listed by
+    increasing ``D`` (a candidate's *position* ``q`` is its place in that list), so that a
+    query reads the candidates it looks at from a few contiguous rows."""
 
     gx: float
     gy: float
-    order: np.ndarray  # reachable nodes by increasing D
-    Ds: np.ndarray  # D[order]
+    node: np.ndarray  # (n, 3) int: node id, end position of its bucket, its bucket's slot
+    xyd: np.ndarray  # (n, 3): x, y and D of the candidate at each position
+    first: np.ndarray  # (b,): first position of each non-empty bucket, by increasing least D
+    box: np.ndarray  # (b, 4): (x0, y0, x1, y1) of the nodes of each bucket, same order
     D: np.ndarray  # (k + 1,): node distances to the goal; D[k] = 0 is the goal itself
     last: np.ndarray  # (k,): last node before the goal on each node's chain, -1 unreachable
 
 
+@nb.njit(cache=True, inline="always")
+def _box_gap(box, b, x, y):
+    """The distance from ``(x, y)`` to box ``b``: a lower bound of ``|s - v|`` for each node
+    of its bucket."""
+    dx = max(box[b, 0] - x, 0.0, x - box[b, 2])
+    dy = max(box[b, 1] - y, 0.0, y - box[b, 3])
+    return math.sqrt(dx * dx + dy * dy)
+
+
+#: Blocking edges a query remembers (see :func:`_blocked`): on the cluttered map 4 already
+#: answer 89 % of the tests of blocked candidates.
+_KNOWN = 8
+#: The first bound of a query's candidates, over the straight distance to the goal, and
+#: the factor from one bound to the next (see :func:`_best_node`).
+_FIRST_BOUND = 1.1
+_NEXT_BOUND = 1.25
+
+
+@nb.njit(cache=True, inline="always")
+def _blocked(seg, x, y, vx, vy, known, k):
+    """:func:`segment_blocked` for the ``k``-th test of a query from ``(x, y)``, trying first
+    the edges that blocked its last tests (``known``, a ring of edge ids, -1 unset):
+    candidates hidden behind one obstacle are mostly blocked by one of a few of its edges,
+    and testing one edge costs a fraction of walking the segment's grid cells."""
+    E = seg.edges
+    L = math.hypot(vx - x, vy - y)
+    if L > seg.tol:
+        for r in range(known.shape[0]):
+            e = known[r]
+            if e >= 0 and edge_blocks(x, y, vx, vy, L, E[e, 0], E[e, 1], E[e, 2], E[e, 3],
+                                       E[e, 4], E[e, 5], seg.tol):
+                return True
+    e = first_blocking_edge(seg, x, y, vx, vy)
+    if e >= 0:
+        known[k % known.shape[0]] = e
+    return e >= 0
+
+
 @nb.njit(cache=True)
-def _best_node(x, y, fa, nodes, rings, seg, budget):
-    """The node ``a`` minimising ``|s - v_a| + D[a]`` among those ``s = (x, y)`` is joined to.
+def _best_node(x, y, gx, gy, node, xyd, first, box, corner, seg, budget):
+    """The node ``a`` minimising ``|s - v_a| + D[a]`` among those ``s = (x, y)`` is joined to
+    (a field's arrays as :class:`_FieldArrays` names them; ``corner[a]`` holds the two ring
+    neighbours of node ``a``'s vertex, ``(px, py, qx, qy)``, for the tangent test).
 
-    ``fa.order`` lists the reachable nodes by increasing distance ``fa.Ds`` to the goal.
-    Since ``D[a]`` is itself a lower bound of ``|s - v_a| + D[a]``, a node is put on the heap
-    only once its ``D`` is below the best bound on it, so far nodes are never looked at.
+    ``f = |s - v| + D[v]`` is a lower bound of the path through ``v`` whether ``v`` is
+    visible or not, so the first visible candidate (with the line tangent at it) in
+    increasing order of ``f`` is the answer. The candidates are taken in rounds: round by
+    round the bound ``hi`` grows (from a little over the straight distance to the goal,
+    which no path beats) and the candidates with ``lo < f <= hi`` are sorted and tested,
+    until one is visible. A round reads only the buckets whose bound (distance to their
+    box plus their least ``D``) is at most ``hi``, and in each only the candidates whose
+    ``D`` leaves room: the far ones are never looked at, and no heap entry is made.
 
-    Returns ``(a, tests, pops, generated)``; ``a`` is -3 when ``s`` sees the goal, -1 when no
-    candidate is visible and -2 when the budget of ``pops`` ran out first.
+    Returns ``(a, tests, pops, generated)``: ``pops`` counts the candidates tested,
+    ``generated`` those whose ``f`` was measured; ``a`` is -3 when ``s`` sees the goal, -1
+    when no candidate is visible and -2 when the budget of ``pops`` ran out first.
     """
-    if not segment_blocked(seg, x, y, fa.gx, fa.gy):
+    if not segment_blocked(seg, x, y, gx, gy):
         return -3, 1, 0, 0
-    V, P, N = rings.vertices, rings.prev, rings.nxt
-    order, Ds = fa.order, fa.Ds
-    kf = order.shape[0]
-    heap = heap_new(64)
-    m = 0
-    j = 0
+    nb_ = first.shape[0]
+    known = np.full(_KNOWN, -1, np.int64)
+    gap = np.empty(nb_)  # distance to each bucket's box, measured once a round reaches it
+    seen = 0
+    fs = np.empty(node.shape[0])
+    qs = np.empty(node.shape[0], np.int64)
     tests = 1
     pops = 0
+    generated = 0
+    lo = -1.0
+    hi = _FIRST_BOUND * math.hypot(gx - x, gy - y)
     while True:
-        while j < kf and (m == 0 or Ds[j] <= heap_top(heap)[0]):
-            i = nodes[order[j]]
-            dx, dy = V[i, 0] - x, V[i, 1] - y
-            heap = heap_room(heap, m)
-            m = heap_push(heap, m, math.sqrt(dx * dx + dy * dy) + Ds[j], 0.0, order[j])
-            j += 1
-        if m == 0:
-            return -1, tests, pops, j
-        a, _, m = heap_pop(heap, m)
-        i = nodes[a]
-        vx, vy = V[i, 0], V[i, 1]
-        # Cheap, and it rejects about half the nodes; only the popped ones need it.
-        if not tangent_at(x, y, vx, vy, V[P[i], 0], V[P[i], 1], V[N[i], 0], V[N[i], 1],
-                          seg.tol):
-            continue
-        pops += 1
-        tests += 1
-        if not segment_blocked(seg, x, y, vx, vy):
-            return a, tests, pops, j
-        if budget >= 0 and pops >= budget:
-            return -2, tests, pops, j
+        k = 0
+        beyond = np.inf  # the least bound left out of this round
+        for j in range(nb_):
+            q0 = first[j]
+            least = xyd[q0, 2]
+            if least > hi:  # and so is every later bucket's: they come by least D
+                beyond = min(beyond, least)
+                break
+            if j == seen:
+                gap[j] = _box_gap(box, j, x, y)
+                seen += 1
+            g = gap[j]
+            for q in range(q0, node[q0, 1]):  # the bucket's candidates, by increasing D
+                d = xyd[q, 2]
+                if g + d > hi:
+                    beyond = min(beyond, g + d)
+                    break
+                dx, dy = xyd[q, 0] - x, xyd[q, 1] - y
+                f = math.sqrt(dx * dx + dy * dy) + d
+                if f > hi:
+                    beyond = min(beyond, f)
+                elif f > lo:
+                    fs[k] = f
+                    qs[k] = q
+                    k += 1
+        generated += k
+        for i in np.argsort(fs[:k], kind="mergesort"):
+            q = qs[i]
+            a = node[q, 0]
+            vx, vy = xyd[q, 0], xyd[q, 1]
+            # Cheap, and it rejects about half the candidates; only the rest need a test.
+            if not tangent_at(x, y, vx, vy, corner[a, 0], corner[a, 1], corner[a, 2],
+                              corner[a, 3], seg.tol):
+                continue
+            pops += 1
+            tests += 1
+            if not _blocked(seg, x, y, vx, vy, known, tests):
+                return a, tests, pops, generated
+            if budget >= 0 and pops >= budget:
+                return -2, tests, pops, generated
+        if beyond == np.inf:
+            return -1, tests, pops, generated
+        lo = hi
+        hi = max(_NEXT_BOUND * hi, beyond)
+
+
+@nb.njit(cache=True, inline="always")
+def _best_of(x, y, fa, corner, seg, budget):
+    return _best_node(x, y, fa.gx, fa.gy, fa.node, fa.xyd, fa.first, fa.box, corner, seg,
+                      budget)
 
 
 @nb.njit(cache=True)
-def _label_points(pts, fa, nodes, rings, seg):
+def _answer(x, y, gx, gy, node, xyd, first, box, corner, edges, cells, items, grid, tol, pos,
+            pred, budget):
+    """A whole query after the checks: ``(a, tests, pops, generated, path, length)`` with
+    ``a`` as :func:`_best_node` gives it and the path from ``s`` to the goal ``(gx, gy)``
+    (empty unless ``a >= 0`` or ``a == -3``). The arrays come one by one, not in named
+    tuples: a call costs a tenth of a microsecond per array, twice that per tuple field."""
+    seg = SegmentArrays(edges, cells, items, grid, tol)
+    a, tests, pops, generated = _best_node(x, y, gx, gy, node, xyd, first, box, corner, seg,
+                                           budget)
+    if a == -3:
+        path, length = end_path(x, y, pos, pred, pos.shape[0], gx, gy)
+    elif a < 0:
+        path, length = np.empty((0, 2)), np.inf
+    else:
+        path, length = end_path(x, y, pos, pred, a, gx, gy)
+    return a, tests, pops, generated, path, length
+
+
+@nb.njit(cache=True)
+def _label_points(pts, fa, corner, nodes, seg):
     """Per point (in closed free space): -1 when it sees the goal, else the map vertex index
     of the last vertex before the goal on its shortest path; -2 when unreachable."""
     n = pts.shape[0]
     out = np.empty(n, np.int64)
     for j in range(n):
-        a, _, _, _ = _best_node(pts[j, 0], pts[j, 1], fa, nodes, rings, seg, -1)
+        a, _, _, _ = _best_of(pts[j, 0], pts[j, 1], fa, corner, seg, -1)
         if a == -3:
             out[j] = -1
         else:
@@ -197,20 +319,18 @@ def _label_points(pts, fa, nodes, rings, seg):
 
 
 @nb.njit(cache=True)
-def _distances_of_points(pts, fa, nodes, rings, seg):
-    V = rings.vertices
+def _distances_of_points(pts, fa, corner, pos, seg):
     n = pts.shape[0]
     out = np.empty(n)
     for j in range(n):
         x, y = pts[j, 0], pts[j, 1]
-        a, _, _, _ = _best_node(x, y, fa, nodes, rings, seg, -1)
+        a, _, _, _ = _best_of(x, y, fa, corner, seg, -1)
         if a == -3:
             out[j] = math.hypot(fa.gx - x, fa.gy - y)
         elif a < 0:
             out[j] = np.inf
         else:
-            i = nodes[a]
-            out[j] = math.hypot(V[i, 0] - x, V[i, 1] - y) + fa.D[a]
+            out[j] = math.hypot(pos[a, 0] - x, pos[a, 1] - y) + fa.D[a]
     return out
 
 
@@ -222,6 +342,8 @@ class _Field:
     arrays: _FieldArrays
     pred: np.ndarray  # (k,): next id towards the goal, k = the goal, -1 unreachable
     time_s: float
+    #: What _answer takes after the start, bar the budget: gathered once, not per query.
+    kernel_args: tuple = ()
     vertex_field: np.ndarray | None = None  # (V,), filled by GoalField.field on demand
 
 
@@ -252,7 +374,8 @@ class GoalField(PolygonPlanner):
     Notes
     -----
     ``query`` never changes the planner except for its per-goal cache. ``max_expansions``
-    bounds the candidate nodes taken off the heap in one query; the field itself (a full
+    bounds the candidate nodes tested in one query (``stats.expansions``; ``generated``
+    counts those whose bound was measured); the field itself (a full
     Dijkstra, done once per goal) is not charged to it. The stats of a query carry
     ``visibility_checks`` (segment tests made by the query), ``field_cached`` (whether the
     goal's field was cached before the query) and ``field_time_s`` (the field's build time).
@@ -284,6 +407,16 @@ class GoalField(PolygonPlanner):
         t0 = time.perf_counter()
         self._vg = VisibilityGraph(pmap, reduced=True)
         self.graph = self._vg.graph
+        self._bucket, self._box = _buckets(self._vg.arrays.pos)
+        # The ring neighbours of each node's vertex, for the tangent test: one array instead
+        # of three (and the node -> vertex table) among the query kernel's arguments.
+        rings = pmap.ring_arrays
+        at = self._vg.nodes
+        self._corner = np.ascontiguousarray(np.hstack(
+            [rings.vertices[rings.prev[at]], rings.vertices[rings.nxt[at]]]))
+        self._seg = pmap.segment_index.arrays
+        for arr in (self._bucket, self._box, self._corner):
+            arr.setflags(write=False)
         # Per-goal cache (goal (x, y) -> _Field); the only state a query changes.
         self._fields = GoalCache(self.cache_size)
         vs = self._vg.build_stats
@@ -299,11 +432,8 @@ class GoalField(PolygonPlanner):
 
     def _cached(self, goal: Any) -> _Field | None:
         """The cached field of exactly this goal, or None."""
-        try:
-            g = np.asarray(goal, dtype=float).reshape(-1)
-        except (TypeError, ValueError):
-            return None
-        return self._fields.get((float(g[0]), float(g[1]))) if g.shape == (2,) else None
+        g = as_xy(goal)
+        return None if g is None else self._fields.get(tuple(g.tolist()))
 
     def _field_of(self, goal: Any, role: str = "goal") -> tuple[_Field, bool]:
         """The field of a goal (built and cached if needed) and whether it was cached."""
@@ -327,19 +457,35 @@ class GoalField(PolygonPlanner):
         D = distances_from(base, overlay.node(0), overlay=overlay)
         pred = _predecessors(base, overlay.arrays(), D, k)
         last = _last_before_goal(pred, k)
-        order = np.argsort(D[:k], kind="stable")
-        order = np.ascontiguousarray(order[np.isfinite(D[order])], dtype=np.int64)
-        Ds = np.ascontiguousarray(D[order])
-        for arr in (D, pred, last, order, Ds):
+        # The reachable nodes by bucket, then by D; the buckets by their least D.
+        bucket = self._bucket
+        reach = np.flatnonzero(np.isfinite(D[:k]))
+        cand = reach[np.lexsort((D[reach], bucket[reach]))]
+        ptr = np.zeros(len(self._box) + 1, np.int64)
+        np.cumsum(np.bincount(bucket[cand], minlength=len(self._box)), out=ptr[1:])
+        filled = np.flatnonzero(ptr[1:] > ptr[:-1])
+        order = filled[np.argsort(D[cand[ptr[filled]]], kind="stable")]
+        slot = np.empty(len(self._box), np.int64)
+        slot[order] = np.arange(len(order))
+        cb = bucket[cand]
+        node = np.ascontiguousarray(np.column_stack([cand, ptr[cb + 1], slot[cb]]),
+                                    dtype=np.int64)
+        xyd = np.ascontiguousarray(np.column_stack([base.pos[cand], D[cand]]))
+        first = np.ascontiguousarray(ptr[order])
+        box = np.ascontiguousarray(self._box[order])
+        for arr in (D, pred, last, node, xyd, first, box):
             arr.setflags(write=False)
         goal = np.array(t, dtype=float)
         goal.setflags(write=False)
-        return _Field(goal, _FieldArrays(float(t[0]), float(t[1]), order, Ds, D, last), pred,
-                      time.perf_counter() - t0)
+        arrays = _FieldArrays(float(t[0]), float(t[1]), node, xyd, first, box, D, last)
+        seg = self._seg
+        args = (arrays.gx, arrays.gy, node, xyd, first, box, self._corner, seg.edges, seg.start,
+                seg.items, seg.grid, seg.tol, base.pos, pred)
+        return _Field(goal, arrays, pred, time.perf_counter() - t0, args)
 
-    def _kernel(self, kernel, pts: np.ndarray, entry: _Field) -> np.ndarray:
+    def _kernel(self, kernel, pts: np.ndarray, entry: _Field, table: np.ndarray) -> np.ndarray:
         return kernel(np.ascontiguousarray(pts, dtype=float).reshape(-1, 2), entry.arrays,
-                      self._vg.nodes, self.pmap.ring_arrays, self.pmap.segment_index.arrays)
+                      self._corner, table, self._seg)
 
     def field(self, goal: Any) -> np.ndarray:
         """Shortest distance from every map vertex to ``goal`` (cached with the goal).
@@ -368,7 +514,8 @@ class GoalField(PolygonPlanner):
         """
         entry, _ = self._field_of(goal)
         if entry.vertex_field is None:
-            out = self._kernel(_distances_of_points, self.pmap.vertices, entry)
+            out = self._kernel(_distances_of_points, self.pmap.vertices, entry,
+                               self._vg.arrays.pos)
             out.setflags(write=False)
             entry.vertex_field = out
         return entry.vertex_field
@@ -378,38 +525,40 @@ class GoalField(PolygonPlanner):
         path from ``start``; -1 when ``start`` sees the goal, -2 when it cannot reach it."""
         entry, _ = self._field_of(goal)
         s = self.pmap.check_point(start, "start")
-        return int(self._kernel(_label_points, s, entry)[0])
+        return int(self._kernel(_label_points, s, entry, self._vg.nodes)[0])
 
     def labels(self, points: Any, goal: Any) -> np.ndarray:
         """:meth:`last_vertex` of many free points at once (``points`` of shape (N, 2), in
         the closed free space): int array (N,)."""
         entry, _ = self._field_of(goal)
-        return self._kernel(_label_points, points, entry)
+        return self._kernel(_label_points, points, entry, self._vg.nodes)
 
     # -- queries --------------------------------------------------------------------------
 
     def _check_ends(self, start: Any, goal: Any) -> tuple[np.ndarray, np.ndarray]:
-        s = self.pmap.check_point(start, "start")
+        s = as_xy(start)
+        if s is None or not self._free(s[0], s[1]):
+            # The message for a bad start, or a point within the map's tolerance.
+            s = self.pmap.check_point(start, "start")
         entry = self._cached(goal)
         return s, (entry.goal if entry is not None else self.pmap.check_point(goal, "goal"))
 
     def _plan(self, s: np.ndarray, t: np.ndarray, budget: int) -> Plan:
-        entry, cached = self._field_of(t)
-        a, tests, pops, generated = _best_node(float(s[0]), float(s[1]), entry.arrays,
-                                               self._vg.nodes, self.pmap.ring_arrays,
-                                               self.pmap.segment_index.arrays, budget)
-        extra = {"visibility_checks": int(tests), "field_cached": cached,
+        # t is the cached goal's own array when _check_ends found it (checked already).
+        entry = self._fields.get(tuple(t.tolist()))
+        cached = entry is not None
+        if not cached:
+            entry, cached = self._field_of(t)
+        sx, sy = s.tolist()
+        a, tests, pops, generated, path, length = _answer(sx, sy, *entry.kernel_args, budget)
+        extra = {"visibility_checks": tests, "field_cached": cached,
                  "field_time_s": entry.time_s}
         if a == -3:
-            return Plan.straight(s, t, **extra)
+            return Plan.from_kernel(path, length, 0, 0, extra)
         if a < 0:
             status = Status.BUDGET_EXHAUSTED if a == -2 else Status.NO_PATH
-            return Plan(status, None, int(pops), int(generated), extra)
-        pts = self._vg.arrays.pos[_chain(entry.pred, int(a), self._vg.arrays.n)]
-        if pts[0, 0] == s[0] and pts[0, 1] == s[1]:
-            pts = pts[1:]  # the start is that graph node itself
-        path = np.concatenate([s.reshape(1, 2), pts, t.reshape(1, 2)])
-        return Plan(Status.SOLVED, path, int(pops), int(generated), extra)
+            return Plan(status, None, pops, generated, extra)
+        return Plan.from_kernel(path, length, pops, generated, extra)
 
 
 def shortest_path_map(
