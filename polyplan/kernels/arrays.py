@@ -21,7 +21,15 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-__all__ = ["append"]
+__all__ = ["append", "grown"]
+
+
+@nb.njit(cache=True)
+def grown(a, size):
+    """A copy of ``a`` with room for ``size`` items (the first ``len(a)`` copied)."""
+    out = np.empty(size, a.dtype)
+    out[:a.shape[0]] = a
+    return out
 
 
 @nb.njit(cache=True, inline="always")
@@ -29,8 +37,6 @@ def append(buf, count, value):
     """``buf`` with ``value`` written at ``count``; a copy with twice the room first when
     ``buf`` is full (``count == len(buf)``)."""
     if count == buf.shape[0]:
-        grown = np.empty(max(2 * count, 1), buf.dtype)
-        grown[:count] = buf
-        buf = grown
+        buf = grown(buf, max(2 * count, 1))
     buf[count] = value
     return buf

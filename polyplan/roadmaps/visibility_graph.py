@@ -5,14 +5,18 @@ the free space that point into it (LaValle, *Planning Algorithms*, §6.2.4). The
 graph joins every pair of such corners that see each other; a query attaches start and goal
 to the corners they see and runs A*.
 
-Build. Candidate pairs are tested directly (no rotational sweep): for each pair the compiled
-predicate of :mod:`polyplan.maps.segment_index` walks a uniform grid of edges from one end and
-stops at the first blocking edge. With ``reduced=True`` (the default) only corners that point
-into free space are nodes, and a pair becomes an edge only when it is *bitangent*: at each
-end the two ring neighbours lie on one side of the line, so the line touches and does not
-enter the obstacle there. A shortest path never uses any other edge, so the lengths are those
-of the full graph, with far fewer edges and visibility tests. ``reduced=False`` gives the
-full graph of every mutually visible vertex pair, for teaching and comparison.
+Build. With ``reduced=True`` (the default) only corners that point into free space are
+nodes, and a pair becomes an edge only when it is *bitangent*: at each end the two ring
+neighbours lie on one side of the line, so the line touches and does not enter the obstacle
+there. A shortest path never uses any other edge, so the lengths are those of the full
+graph, with far fewer edges. ``reduced=False`` gives the full graph of every mutually
+visible vertex pair, for teaching and comparison. Each node's row of edges comes from one
+shadow-casting scan from it over the map's edge grid (:mod:`polyplan.kernels.shadow_scan`,
+the scan Minimal Construct joins its nodes by), which lists the nodes it may see at a cost
+bounded by what it sees; each is then confirmed by the exact segment predicate of
+:mod:`polyplan.kernels.segments` (a walk of the same grid that stops at the first blocking
+edge). The edges are those of testing every (bitangent) pair, without testing them all:
+on Polyanya's aurora map (17,608 corners) 375,000 tests instead of 41 million.
 
 Query. Start and goal are checked (``InvalidQueryError`` outside free space), joined directly
 when they see each other, and otherwise attached by one visibility test per candidate corner
@@ -28,6 +32,7 @@ import numpy as np
 
 from polyplan.core import BuildStats, Plan, Status, check_flag
 from polyplan.kernels.segments import segment_blocked
+from polyplan.kernels.shadow_scan import MARGIN_TOLERANCES
 from polyplan.kernels.visibility import visible_from, visible_pairs
 from polyplan.maps import PolygonMap
 from polyplan.planning import PolygonPlanner, register
@@ -54,7 +59,8 @@ class VisibilityGraph(PolygonPlanner):
         Frozen roadmap: node ``"pos"``, ``"kind"`` = ``"vertex"``, ``"vertex"`` = index into
         ``pmap.vertices``; edge ``"weight"`` = length.
     build_stats : BuildStats
-        Build time, graph size, and ``pairs_tested`` (visibility tests made).
+        Build time, graph size, and ``pairs_tested`` (segment tests made: the pairs the
+        scans reported, a few more than the edges).
 
     Notes
     -----
@@ -86,8 +92,9 @@ class VisibilityGraph(PolygonPlanner):
         #: Vertex ids of the graph's nodes, in node order.
         self.nodes = nodes.astype(np.int64)
         self.nodes.setflags(write=False)
-        edges, tests = visible_pairs(self.nodes, rings, self.reduced,
-                                     pmap.segment_index.arrays)
+        is_corner = np.ascontiguousarray(pmap.convex, dtype=np.bool_)
+        edges, tests = visible_pairs(self.nodes, rings, self.reduced, pmap.segment_index.arrays,
+                                     is_corner, MARGIN_TOLERANCES * pmap.tolerance)
         pos = rings.vertices[self.nodes]
         self.graph = make_roadmap(pos, edges, kind="vertex", attrs={"vertex": self.nodes})
         #: The CSR view of :attr:`graph` that the search runs on.

@@ -1,18 +1,27 @@
-"""VisibilityGraph: its roadmap, its build against brute force, and its query bookkeeping."""
+"""VisibilityGraph: its roadmap, its build against brute force, and its query bookkeeping.
+
+The build scans from each corner for what it sees instead of testing every pair; its edges
+are checked to be exactly the pairs that testing every (bitangent) pair with the same exact
+predicates gives, on the corpus, vectorised Moving AI maps and a Polyanya mesh.
+"""
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 
 import networkx as nx
+import numba as nb
 import numpy as np
 import pytest
+from helpers.benchdata import MESHES, load_grid, requires_benchmarks
 from helpers.corpus import HANDMADE, RANDOM_WORLDS, SQUARE, _box, get_map, get_queries, get_vg
 from helpers.oracles import shapely_free
 
 import polyplan
 from polyplan import InvalidOptionError, InvalidQueryError, PolygonMap, Status, VisibilityGraph
+from polyplan.kernels.geometry import tangent_at
 from polyplan.planning.roadmap import check_roadmap
 from polyplan.testing import assert_path_valid
 
@@ -23,6 +32,57 @@ def vertex_edges(vg: VisibilityGraph) -> set[tuple[int, int]]:
     """The graph's edges as pairs of indices into ``pmap.vertices``."""
     ids = nx.get_node_attributes(vg.graph, "vertex")
     return {tuple(sorted((ids[u], ids[v]))) for u, v in vg.graph.edges}
+
+
+@nb.njit
+def _candidate_pairs(V, P, N, nodes, reduced, tol):
+    """Every pair (a, b), a < b, of positions in ``nodes``; with ``reduced`` only those
+    tangent at both ends (the shared tangent test, as the build applies it)."""
+    out = []
+    for a in range(nodes.shape[0]):
+        i = nodes[a]
+        for b in range(a + 1, nodes.shape[0]):
+            j = nodes[b]
+            if reduced and not (
+                    tangent_at(V[i, 0], V[i, 1], V[j, 0], V[j, 1], V[P[j], 0], V[P[j], 1],
+                               V[N[j], 0], V[N[j], 1], tol)
+                    and tangent_at(V[j, 0], V[j, 1], V[i, 0], V[i, 1], V[P[i], 0], V[P[i], 1],
+                                   V[N[i], 0], V[N[i], 1], tol)):
+                continue
+            out.append((a, b))
+    return out
+
+
+def every_pair_edges(pmap: PolygonMap, reduced: bool) -> np.ndarray:
+    """The graph's edges by testing every (bitangent) pair of nodes with the exact segment
+    predicate, from the earlier node: the build's answer without its scans, as (m, 2)
+    positions in node order."""
+    nodes = (np.flatnonzero(pmap.convex) if reduced else np.arange(len(pmap.vertices)))
+    nodes = nodes.astype(np.int64)
+    rings = pmap.ring_arrays
+    pairs = np.array(_candidate_pairs(rings.vertices, rings.prev, rings.nxt, nodes, reduced,
+                                      pmap.tolerance), dtype=np.int64).reshape(-1, 2)
+    v = rings.vertices[nodes]
+    free = pmap.segment_index.free(v[pairs[:, 0]], v[pairs[:, 1]])
+    return pairs[free]
+
+
+def graph_edges(vg: VisibilityGraph) -> np.ndarray:
+    """The graph's edges as sorted (m, 2) node pairs (smaller id first)."""
+    e = np.array(sorted(tuple(sorted(uv)) for uv in vg.graph.edges), dtype=np.int64)
+    return e.reshape(-1, 2)
+
+
+@functools.cache
+def bench_map(name: str) -> PolygonMap:
+    """A Moving AI map vectorised, or (``*.mesh``) a Polyanya mesh's polygon map."""
+    if name.endswith(".mesh"):
+        from gridbridge.bridge.worlds import polygon_map_of, read_world
+
+        return polygon_map_of(read_world(MESHES / name))[0]
+    from gridbridge import vectorize
+
+    return vectorize(load_grid(name))
 
 
 @pytest.mark.parametrize("reduced", [True, False])
@@ -77,6 +137,41 @@ def test_reduced_graph_is_the_bitangent_part_of_the_full_graph(name):
     for i, j in full_edges:
         expected = i in convex and j in convex and tangent(i, j) and tangent(j, i)
         assert ((i, j) in red_edges) == expected, (v[i].tolist(), v[j].tolist())
+
+
+@pytest.mark.parametrize("reduced", [True, False])
+@pytest.mark.parametrize("name", sorted(HANDMADE) + [f"random_{k}_{s}" for k, s in RANDOM_WORLDS]
+                         + ["shipped_office", "shipped_narrow_passage"])
+def test_scanned_build_equals_testing_every_pair(name, reduced):
+    pmap = get_map(name)
+    vg = get_vg(name, reduced)
+    want = every_pair_edges(pmap, reduced)
+    got = graph_edges(vg)
+    assert got.shape == want.shape and (got == want).all(), (
+        f"{len(set(map(tuple, got)) - set(map(tuple, want)))} extra, "
+        f"{len(set(map(tuple, want)) - set(map(tuple, got)))} missing")
+    # The scans report few pairs that turn out hidden (each costs one segment test: light
+    # leaks where shadows are shortened at corners, e.g. through a vectorised map's welds);
+    # in the full graph, also the vertices of the scanning vertex's own obstacle.
+    tests = vg.build_stats.extra["pairs_tested"]
+    assert len(want) <= tests <= (1.5 if reduced else 2.5) * len(want) + 8
+
+
+@requires_benchmarks
+@pytest.mark.parametrize("name, reduced", [
+    ("arena", True), ("arena", False), ("room-32-32-4", True), ("room-32-32-4", False),
+    ("random-32-32-10", True), ("random-64-64-10", True), ("brc202d", True),
+    ("AR0011SR", True), ("arena.mesh", True), ("arena-merged.mesh", True)])
+def test_scanned_build_equals_testing_every_pair_on_benchmark_maps(name, reduced):
+    pmap = bench_map(name)
+    vg = VisibilityGraph(pmap, reduced=reduced)
+    want = every_pair_edges(pmap, reduced)
+    got = graph_edges(vg)
+    assert len(want) > 100
+    assert got.shape == want.shape and (got == want).all(), (
+        f"{len(set(map(tuple, got)) - set(map(tuple, want)))} extra, "
+        f"{len(set(map(tuple, want)) - set(map(tuple, got)))} missing")
+    assert vg.build_stats.extra["pairs_tested"] <= (1.5 if reduced else 2.5) * len(want)
 
 
 @pytest.mark.parametrize("name", GRAPH_MAPS)
