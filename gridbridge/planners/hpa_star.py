@@ -25,20 +25,40 @@ orthogonal steps cross the same borders, and every cell of an entrance is joined
 transitions inside its cluster), but every route through a corner would pay 2 instead of
 sqrt(2); the tests check that HPA* finds a path exactly when A* does, under every rule.
 
+Levels (``levels``, the paper's multi-level HPA*): a cluster of level 2 is a block of
+:data:`GROUP` x :data:`GROUP` clusters of level 1, one of level 3 such a block of level-2
+clusters, and so on. The nodes of level l are the nodes of level l - 1 on its clusters'
+borders (the ends of the inter edges between two of its clusters), its inter edges are those
+edges, and its intra edges the shortest distances between its nodes in the graph of level
+l - 1 restricted to their cluster, found by Dijkstra at build time with the chains of lower
+nodes behind them. A path between two clusters of level l crosses their border at such an
+edge, so the distances between nodes of level l are those of the level below: the levels
+make the abstract search smaller and the paths no longer. At clusters of 10 the search over
+level 1 is what a query costs (on the long scenarios of the 512 x 512 Moving AI maps it
+closes up to 23,000 of the maze's 26,000 nodes); two levels answer 1.6 to 2.7 times faster;
+a third level gained on the maze and lost on random clutter, where its lifts (below) cost
+more than they save.
+
 A query inserts the start and the goal without changing the planner: a Dijkstra inside the
 start's cluster gives its distances to that cluster's nodes (and to the goal, when it lies in
 the same cluster), likewise for the goal, and these edges are passed to the search beside
-the abstract graph's CSR arrays, which are never copied or changed. Then:
+the abstract graph's CSR arrays, which are never copied or changed. With more levels, each
+end is then lifted level by level: a Dijkstra in its cluster of level l over the graph of
+level l - 1, from its distances to the nodes below, gives its distances to the nodes of
+level l (and the start-goal distance inside a shared cluster). Then:
 
-1. abstract A* from start to goal, with the rule's grid distance (octile, or Manhattan under
-   4-connectivity) to the goal cell as the heuristic: consistent, since every edge costs at
-   least the grid distance of its ends. (:func:`polyplan.kernels.csr.best_first` would run
-   the same search with the Euclidean distance, a weaker bound here: on the four 512 x 512
-   Moving AI maps it expanded up to 1.6 times as many abstract nodes and took 1.8 to 2.3
-   times as long, overlay construction not counted.)
-2. refinement: each intra edge of the abstract path becomes the path stored for it by the
-   build (of exactly the edge's cost), an edge from the start or to the goal the A* path
-   inside their cluster, each inter edge its single step;
+1. abstract A* on the top level from start to goal, with the rule's grid distance (octile,
+   or Manhattan under 4-connectivity) to the goal cell as the heuristic: consistent, since
+   every edge costs at least the grid distance of its ends.
+   (:func:`polyplan.kernels.csr.best_first` would run the same search with the Euclidean
+   distance, a weaker bound here: on the four 512 x 512 Moving AI maps it expanded up to
+   1.6 times as many abstract nodes and took 1.8 to 2.3 times as long, overlay
+   construction not counted.)
+2. refinement: level by level down, each intra edge becomes the chain of lower nodes stored
+   for it and each edge from the start or to the goal the chain of its lift; on level 1
+   each intra edge becomes the path stored for it by the build (of exactly the edge's
+   cost), an edge from the start or to the goal the A* path inside their cluster, each
+   inter edge its single step;
 3. smoothing (``smooth=True``): from each anchor cell of the path, a far later path cell
    that a *shortest grid path* reaches, one as short as the rule's grid distance between
    the two cells (octile, or Manhattan under 4-connectivity), replaces the stretch between
@@ -64,7 +84,8 @@ abstract path's cost), so one query gives both ratios to the optimum.
 Map edits: :meth:`HPAStar.update_cells` re-runs the entrance scan of the borders and corners
 around the edited cells' clusters and the in-cluster searches of the clusters whose cells or
 transitions changed, then re-assembles the abstract graph's arrays (linear in the graph's
-size, no search).
+size, no search); on each upper level the same for the clusters that hold an edited cluster
+or one of its neighbours.
 
 Examples
 --------
@@ -115,7 +136,12 @@ __all__ = ["HPAStar"]
 #: Entrances at least this long get two transitions (at their ends), shorter ones one.
 TWO_TRANSITIONS = 6
 
+#: A cluster of level l + 1 is GROUP x GROUP clusters of level l.
+GROUP = 5
+
 _NO_CELLS = np.empty((0, 2), np.int64)
+_NO_IDS = np.empty(0, np.int64)
+_NO_W = np.empty(0, np.float64)
 
 
 # -- the cluster layout ---------------------------------------------------------------------
@@ -810,6 +836,249 @@ def _smooth(blocked, path, connectivity, corner_cutting):
     return out[:n].copy(), cost, checks, shortcuts
 
 
+# -- the upper levels -----------------------------------------------------------------------
+#
+# Level l >= 2 (the paper's multi-level HPA*) groups GROUP x GROUP clusters of level l - 1
+# into one, of side ``cluster_size * GROUP ** (l - 1)`` cells. Its nodes are the nodes of
+# level l - 1 on its borders: the ends of the inter edges (``_links``) that join two of its
+# clusters; its intra edges are the shortest distances between them in the graph of level
+# l - 1 restricted to the cluster, and its inter edges are those inter edges. A path between
+# two of its clusters crosses their border at such an edge, so every distance between nodes
+# of level l equals the one in the graph below: the upper levels make the search cheaper and
+# the paths no longer.
+
+
+@nb.njit(cache=True, inline="always")
+def _owner(cell, cols, side, n_c):
+    """The cluster, of side ``side`` cells and ``n_c`` to a row, of flat ``cell``."""
+    r = cell // cols
+    return (r // side) * n_c + (cell - r * cols) // side
+
+
+@nb.njit(cache=True)
+def _owners(cells, cols, side, n_c):
+    out = np.empty(cells.shape[0], np.int64)
+    for i in range(cells.shape[0]):
+        out[i] = _owner(cells[i], cols, side, n_c)
+    return out
+
+
+@nb.njit(cache=True)
+def _restricted(indptr, indices, weights, owner, k, seeds, seed_d, g, parent, max_exp):
+    """Dijkstra on a lower level's graph, on its nodes of ``owner == k`` only, from the
+    ``seeds`` at distances ``seed_d``. ``g`` (inf) and ``parent`` are written in place (a
+    seed's parent is -1); returns ``(code, touched ids, expansions)``, so that the caller
+    can reset the entries it reads."""
+    heap = heap_new(64)
+    touched = np.empty(16, np.int64)
+    nt = 0
+    size = 0
+    for i in range(seeds.shape[0]):
+        u = seeds[i]
+        if seed_d[i] < g[u]:
+            if g[u] == np.inf:
+                if nt == touched.shape[0]:
+                    grown = np.empty(2 * nt, np.int64)
+                    grown[:nt] = touched[:nt]
+                    touched = grown
+                touched[nt] = u
+                nt += 1
+            g[u] = seed_d[i]
+            parent[u] = -1
+            heap = heap_room(heap, size)
+            size = heap_push(heap, size, seed_d[i], seed_d[i], u)
+    expansions = 0
+    code = SOLVED_CODE
+    while size > 0:
+        u, gu, size = heap_pop(heap, size)
+        if gu > g[u]:
+            continue  # stale
+        if max_exp >= 0 and expansions >= max_exp:
+            code = BUDGET_CODE
+            break
+        expansions += 1
+        for q in range(indptr[u], indptr[u + 1]):
+            v = indices[q]
+            if owner[v] != k:
+                continue
+            gv = gu + weights[q]
+            if gv < g[v]:
+                if g[v] == np.inf:
+                    if nt == touched.shape[0]:
+                        grown = np.empty(2 * nt, np.int64)
+                        grown[:nt] = touched[:nt]
+                        touched = grown
+                    touched[nt] = v
+                    nt += 1
+                g[v] = gv
+                parent[v] = u
+                heap = heap_room(heap, size)
+                size = heap_push(heap, size, gv, gv, v)
+    return code, touched[:nt], expansions
+
+
+@nb.njit(cache=True)
+def _level_distances(indptr, indices, weights, owner, lower_cells, clusters, ids, nptr):
+    """:func:`_cluster_distances` one level up: per cluster ``clusters[i]``, the distances
+    between its nodes (lower ids ``ids[nptr[i]:nptr[i + 1]]``) in the lower graph restricted
+    to the cluster, and the paths behind them as flat cells of lower nodes, in the same
+    layout (int32, a header of pair offsets per cluster). Also returns the nodes
+    expanded."""
+    n = indptr.shape[0] - 1
+    g = np.full(n, np.inf)
+    parent = np.full(n, -1, np.int64)
+    dptr = np.zeros(clusters.shape[0] + 1, np.int64)
+    for i in range(clusters.shape[0]):
+        m = nptr[i + 1] - nptr[i]
+        dptr[i + 1] = dptr[i] + m * m
+    dist = np.empty(dptr[-1], np.float64)
+    pptr = np.zeros(clusters.shape[0] + 1, np.int64)
+    paths = np.empty(1024, np.int32)
+    used = 0
+    work = 0
+    one = np.zeros(1, np.float64)
+    for i in range(clusters.shape[0]):
+        lo = nptr[i]
+        m = nptr[i + 1] - lo
+        head = used
+        n_pairs = m * (m - 1) // 2
+        if used + n_pairs + 1 > paths.shape[0]:
+            grown = np.empty(2 * (used + n_pairs + 1), np.int32)
+            grown[:used] = paths[:used]
+            paths = grown
+        used += n_pairs + 1
+        paths[head] = 0
+        base = dptr[i]
+        for a in range(m):
+            dist[base + a * m + a] = 0.0
+        p = 0
+        for a in range(m - 1):
+            _, touched, expanded = _restricted(indptr, indices, weights, owner, clusters[i],
+                                               ids[lo + a:lo + a + 1], one, g, parent, -1)
+            work += expanded
+            for b in range(a + 1, m):
+                d = g[ids[lo + b]]
+                dist[base + a * m + b] = d
+                dist[base + b * m + a] = d
+                if d < np.inf:
+                    chain = trace_parents(parent, ids[lo + b])
+                    if used + chain.shape[0] > paths.shape[0]:
+                        grown = np.empty(2 * (used + chain.shape[0]), np.int32)
+                        grown[:used] = paths[:used]
+                        paths = grown
+                    for j in range(chain.shape[0]):
+                        paths[used + j] = lower_cells[chain[j]]
+                    used += chain.shape[0]
+                p += 1
+                paths[head + p] = used - head - n_pairs - 1
+            for j in range(touched.shape[0]):
+                g[touched[j]] = np.inf
+                parent[touched[j]] = -1
+        pptr[i + 1] = used
+    return dist, dptr, paths[:used].copy(), pptr, work
+
+
+@nb.njit(cache=True)
+def _lift(indptr, indices, weights, owner, k, seeds, seed_d, targets, others, other_d,
+          max_exp):
+    """Insert an end one level up: from its edges to the lower ``seeds`` (at ``seed_d``),
+    Dijkstra in its cluster ``k`` of the lower graph. Returns ``(code, distances to the
+    lower ids targets, distance to the other end through the lower ids others (at
+    other_d), the one of others it goes through (-1: none), parents, expansions)``."""
+    n = indptr.shape[0] - 1
+    g = np.full(n, np.inf)
+    parent = np.full(n, -1, np.int64)
+    code, _, expanded = _restricted(indptr, indices, weights, owner, k, seeds, seed_d, g,
+                                    parent, max_exp)
+    out = np.full(targets.shape[0], np.inf)
+    best = np.inf
+    via = -1
+    if code == SOLVED_CODE:
+        for i in range(targets.shape[0]):
+            out[i] = g[targets[i]]
+        for i in range(others.shape[0]):
+            d = g[others[i]] + other_d[i]
+            if d < best:
+                best = d
+                via = others[i]
+    return code, out, best, via, parent, expanded
+
+
+@nb.njit(cache=True, inline="always")
+def _node_id(cell, node_cells, nptr, k):
+    """The id of the node at flat ``cell`` among the sorted nodes of cluster ``k``."""
+    lo = nptr[k]
+    return lo + np.searchsorted(node_cells[lo:nptr[k + 1]], cell)
+
+
+@nb.njit(cache=True)
+def _descend(ids, node_cells, nptr, paths, pptr, cols, side, n_c, lower_cells, lower_nptr,
+             lower_side, lower_n_c, s_parent, t_parent, via):
+    """An abstract path of one level (node ids ``ids``; ``n`` and ``n + 1`` are the start
+    and the goal) as one of the level below (its ids; start and goal likewise): an intra
+    edge becomes its stored path, an inter edge its lower step, an edge from the start or to
+    the goal the chain of :func:`_lift`'s parents, the start-goal edge the chain to ``via``
+    (or the lower level's own start-goal edge when ``via`` is -1)."""
+    n = nptr[-1]
+    n_low = lower_nptr[-1]
+    out = np.empty(64, np.int64)
+    out[0] = n_low
+    used = 1
+    for i in range(ids.shape[0] - 1):
+        u = ids[i]
+        v = ids[i + 1]
+        if u == n and v == n + 1:
+            if via >= 0:
+                piece = trace_parents(s_parent, via)
+            else:
+                piece = np.empty(0, np.int64)
+        elif u == n:
+            cv = node_cells[v]
+            piece = trace_parents(s_parent, _node_id(cv, lower_cells, lower_nptr,
+                                                     _owner(cv, cols, lower_side, lower_n_c)))
+        elif v == n + 1:
+            cu = node_cells[u]
+            piece = trace_parents(t_parent, _node_id(cu, lower_cells, lower_nptr,
+                                                     _owner(cu, cols, lower_side,
+                                                            lower_n_c)))[::-1][1:].copy()
+        else:
+            cu = node_cells[u]
+            cv = node_cells[v]
+            k = _owner(cu, cols, side, n_c)
+            if _owner(cv, cols, side, n_c) != k:
+                cells = np.empty(1, np.int64)
+                cells[0] = cv
+            else:
+                m = nptr[k + 1] - nptr[k]
+                la = u - nptr[k]
+                lb = v - nptr[k]
+                head = pptr[k]
+                p = _pair_index(min(la, lb), max(la, lb), m)
+                data = head + m * (m - 1) // 2 + 1
+                stored = paths[data + paths[head + p]:data + paths[head + p + 1]]
+                if la > lb:
+                    stored = stored[::-1]
+                cells = stored[1:].astype(np.int64)
+            piece = np.empty(cells.shape[0], np.int64)
+            for j in range(cells.shape[0]):
+                piece[j] = _node_id(cells[j], lower_cells, lower_nptr,
+                                    _owner(cells[j], cols, lower_side, lower_n_c))
+        if v == n + 1:
+            extra = 1
+        else:
+            extra = 0
+        if used + piece.shape[0] + extra > out.shape[0]:
+            grown = np.empty(2 * (used + piece.shape[0] + extra), np.int64)
+            grown[:used] = out[:used]
+            out = grown
+        out[used:used + piece.shape[0]] = piece
+        used += piece.shape[0]
+        if extra:
+            out[used] = n_low + 1
+            used += 1
+    return out[:used].copy()
+
+
 def _splice(flat: np.ndarray, ptr: np.ndarray, ids: np.ndarray, pieces: np.ndarray,
             pptr: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``flat`` (segments ``flat[ptr[i]:ptr[i + 1]]``) with the segments of the sorted ids
@@ -847,18 +1116,22 @@ class HPAStar(GridPlanner):
     grid : OccupancyGrid
         The map.
     cluster_size : int, default 10
-        Side of the square clusters in cells (>= 2); 10 is the paper's. Larger clusters make
-        an abstract graph of fewer nodes (with more edges each), and paths that cross fewer
-        borders, so drag less towards the entrances; the build's time and memory grow with
-        them (each cluster keeps the paths between its nodes), and so does the start and
-        goal insertion (a Dijkstra over a cluster each). On the long scenarios of the four
-        512 x 512 Moving AI maps (random clutter, a maze, rooms, a game map), sizes 10 to 64
-        measured side by side, 48 did best: smoothed paths 0.7 % (random512-10-0) and 0.5 %
-        (AR0011SR) above the optimum on average and optimal on the other two (with 32:
-        0.9 % and 0.9 %; with 16: 1.4 % and 0.6 %; with 10: 1.6 % and 0.05 %), queries
-        6-40x faster than A* (with 10: 2.5-11x; with 64 the insertion made them slower on
-        two maps), builds up to about 2 s and 30 MB at their peak (16 MB kept). So use 48
-        on maps of that size.
+        Side of the square clusters of level 1 in cells (>= 2); 10 is the paper's. Larger
+        clusters make an abstract graph of fewer nodes (with more edges each), and paths
+        that cross fewer borders, so drag less towards the entrances; the build's time and
+        memory grow with them (each cluster keeps the paths between its nodes), and so does
+        the start and goal insertion (a Dijkstra over a cluster each). On the long scenarios
+        of the four 512 x 512 Moving AI maps (random clutter, a maze, rooms, a game map),
+        one level of clusters of 48 gave the shortest paths (smoothed: 0.7 % above the
+        optimum on average on random512-10-0, 0.5 % on AR0011SR, optimal on the other two;
+        with 10: 1.5 %, 0.05 %, 0.9 % on 8room_000, optimal on the maze).
+    levels : int, default 2
+        Number of abstraction levels (>= 1); level l + 1 groups :data:`GROUP` x
+        :data:`GROUP` clusters of level l (see the module docstring). The abstract
+        distances, so the paths, are the same for every value; the search is not. On the
+        maps above with clusters of 10, measured side by side: one level 2.8-13x faster
+        than A* in the median, two levels 5.6-20x (builds up to 1.1 s and 33 MB kept),
+        three levels 3.5-27x (slower than two on random512-10-0, builds up to 2 s).
     smooth : bool, default True
         Shortcut the refined path by shortest grid paths between its cells (see the module
         docstring).
@@ -873,6 +1146,7 @@ class HPAStar(GridPlanner):
         The current map (a new grid after :meth:`update_cells`).
     rule : MovementRule
     cluster_size : int
+    levels : int
     smooth : bool
 
     Notes
@@ -880,17 +1154,22 @@ class HPAStar(GridPlanner):
     ``query`` returns a :class:`~gridbridge.GridPlanResult`: ``cells`` is a chain of allowed
     steps from the start cell to the goal cell, ``cost`` its length (map units, never below
     A*'s), ``visited`` the cells of the abstract nodes the abstract search reached.
-    ``stats.expansions`` counts abstract nodes closed plus cells closed by the in-cluster
-    searches; ``stats.extra`` holds ``unsmoothed_cost`` (map units), ``abstract_expansions``,
-    ``cell_expansions``, ``abstract_path`` (nodes on the abstract path, start and goal
-    included), ``shortcut_checks`` (shortest-grid-path tests) and ``shortcuts``
-    (smoothing). ``max_expansions`` bounds the start and goal insertion and the abstract
-    search; the refinement that follows is bounded by the clusters (at most
-    ``cluster_size ** 2`` cells for each of the edges from the start and to the goal).
-    ``build_stats`` has ``nodes`` and ``edges`` of the abstract graph and, in ``extra``,
-    ``clusters``, ``entrances``, ``transitions`` (inter edges), ``intra_edges``,
+    ``stats.expansions`` counts abstract nodes closed (by the top level's search and the
+    lifts of the start and the goal) plus cells closed by the in-cluster searches;
+    ``stats.extra`` holds ``unsmoothed_cost`` (map units), ``abstract_expansions``,
+    ``cell_expansions``, ``abstract_path`` (nodes on the level-1 abstract path, start and
+    goal included), ``shortcut_checks`` (shortest-grid-path tests) and ``shortcuts``
+    (smoothing). ``max_expansions`` bounds the start and goal insertion (with its lifts)
+    and the abstract search; the refinement that follows is bounded by the clusters (at
+    most ``cluster_size ** 2`` cells for each of the edges from the start and to the goal).
+    ``build_stats`` has ``nodes`` and ``edges`` of the level-1 abstract graph and, in
+    ``extra``, ``clusters``, ``entrances``, ``transitions`` (inter edges), ``intra_edges``,
     ``dropped_intra_edges``, ``cluster_searches``, ``cells_expanded``, ``path_cells`` (the
-    stored in-cluster paths' cells) and ``bytes`` (the arrays kept for queries).
+    stored in-cluster paths' cells), ``upper_levels`` (per level above the first: its
+    ``clusters``, ``nodes``, ``intra_edges``, ``transitions``, ``dropped_intra_edges`` and
+    ``nodes_expanded``) and ``bytes`` (the arrays kept for queries, every level).
+    ``last_update["upper_clusters"]`` lists, per level above the first, the clusters whose
+    distances an edit recomputed.
 
     Examples
     --------
@@ -925,23 +1204,31 @@ class HPAStar(GridPlanner):
     # walks from the start, so query(t, s) may be a little longer or shorter.
     symmetric: ClassVar[bool] = False
 
-    def __init__(self, grid: OccupancyGrid, *, cluster_size: int = 10, smooth: bool = True,
-                 connectivity: int = 8, corner_cutting: bool = False) -> None:
+    def __init__(self, grid: OccupancyGrid, *, cluster_size: int = 10, levels: int = 2,
+                 smooth: bool = True, connectivity: int = 8,
+                 corner_cutting: bool = False) -> None:
         self._size = check_int("cluster_size", cluster_size, minimum=2,
                                fix="give the side of a cluster in cells (default 10)")
+        self._n_levels = check_int("levels", levels, minimum=1,
+                                   fix="give the number of abstraction levels (default 2)")
         self._smooth = check_flag("smooth", smooth)
         super().__init__(grid, connectivity=connectivity, corner_cutting=corner_cutting)
         self.build_stats = BuildStats(self.build_stats.time_s, len(self._node_cells),
                                       len(self._csr[1]) // 2, self.build_stats.extra)
 
     def __repr__(self) -> str:
-        return (super().__repr__()[:-1]
-                + f", cluster_size={self._size}, smooth={self._smooth})")
+        return (super().__repr__()[:-1] + f", cluster_size={self._size}, "
+                f"levels={self._n_levels}, smooth={self._smooth})")
 
     @property
     def cluster_size(self) -> int:
         """Side of the clusters in cells."""
         return self._size
+
+    @property
+    def levels(self) -> int:
+        """Number of abstraction levels."""
+        return self._n_levels
 
     @property
     def smooth(self) -> bool:
@@ -986,6 +1273,10 @@ class HPAStar(GridPlanner):
         m = np.diff(self._nptr)
         self._build_counts = {"cluster_searches": int(np.maximum(m - 1, 0).sum()),
                               "cells_expanded": int(work)}
+        #: The levels above the first, lowest first (see :meth:`_level`).
+        self._up: list[dict[str, Any]] = []
+        for _ in range(1, self._n_levels):
+            self._up.append(self._level(len(self._up) + 2, None, None))
         self.last_update: dict[str, Any] = {}
 
     def _assemble(self) -> None:
@@ -1001,6 +1292,59 @@ class HPAStar(GridPlanner):
         # The nodes' rows and columns, so that the search's heuristic divides nothing.
         self._node_r, self._node_c = np.divmod(self._node_cells, max(cols, 1))
 
+    def _lower(self, level: int) -> dict[str, Any]:
+        """The arrays of level ``level`` (1 is the first) that the level above reads."""
+        if level >= 2:
+            return self._up[level - 2]
+        return {"side": self._size, "n_c": -(-self._blocked.shape[1] // self._size),
+                "node_cells": self._node_cells, "nptr": self._nptr, "csr": self._csr}
+
+    def _level(self, level: int, old: dict[str, Any] | None,
+               redo: np.ndarray | None) -> dict[str, Any]:
+        """The arrays of level ``level`` >= 2 from the level below: all of them, or, with
+        ``old`` (the level before an edit), its nodes and graph anew and the distances of
+        the clusters ``redo`` (sorted ids) only."""
+        rows, cols = self._blocked.shape
+        side = self._size * GROUP ** (level - 1)
+        n_c = -(-cols // side)
+        n_clusters = -(-rows // side) * n_c
+        links = self._links
+        cross = links[_owners(links[:, 0], cols, side, n_c)
+                      != _owners(links[:, 1], cols, side, n_c)]
+        cells = np.unique(cross.reshape(-1))
+        own = _owners(cells, cols, side, n_c)
+        order = np.lexsort((cells, own))
+        node_cells = cells[order]
+        nptr = np.zeros(n_clusters + 1, np.int64)
+        np.cumsum(np.bincount(own, minlength=n_clusters), out=nptr[1:])
+        lower = self._lower(level - 1)
+        lower_cells = lower["node_cells"]
+        ranked = np.argsort(lower_cells)
+        ids = ranked[np.searchsorted(lower_cells[ranked], node_cells)].astype(np.int64)
+        owner = _owners(lower_cells, cols, side, n_c)
+        if old is None:
+            clusters = np.arange(n_clusters, dtype=np.int64)
+            sub, sub_ptr = ids, nptr
+        else:
+            clusters = redo
+            counts = np.diff(nptr)[clusters]
+            sub = np.concatenate([ids[nptr[k]:nptr[k + 1]] for k in clusters.tolist()]
+                                 + [np.empty(0, np.int64)])
+            sub_ptr = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+        dist, dptr, paths, pptr, work = _level_distances(*lower["csr"], owner, lower_cells,
+                                                         clusters, sub, sub_ptr)
+        if old is not None:
+            dist, dptr = _splice(old["dist"], old["dptr"], clusters, dist, dptr)
+            paths, pptr = _splice(old["paths"], old["pptr"], clusters, paths, pptr)
+        src, dst, w, n_intra, dropped = _assemble(node_cells, nptr, dist, dptr, cross, cols)
+        node_r, node_c = np.divmod(node_cells, max(cols, 1))
+        return {"side": side, "n_c": n_c, "node_cells": node_cells, "nptr": nptr,
+                "owner": owner, "ids": ids, "dist": dist, "dptr": dptr, "paths": paths,
+                "pptr": pptr,
+                "csr": csr_from_edges(len(node_cells), src, dst, w), "node_r": node_r,
+                "node_c": node_c, "n_intra": int(n_intra), "n_inter": len(cross),
+                "dropped": int(dropped), "work": int(work), "redone": len(clusters)}
+
     def _build_extra(self) -> dict[str, Any]:
         kept = (self._csr, self._node_cells, self._nptr, self._dist, self._dptr, self._paths,
                 self._pptr, self._node_r, self._node_c,
@@ -1008,11 +1352,19 @@ class HPAStar(GridPlanner):
                 self._rptr, self._blocked)
         n_pairs = np.diff(self._nptr) * (np.diff(self._nptr) - 1) // 2
         path_cells = len(self._paths) - int(n_pairs.sum()) - self._n_clusters
+        size = sum(a.nbytes for a in kept[0]) + sum(a.nbytes for a in kept[1:])
+        upper = []
+        for up in self._up:
+            size += sum(a.nbytes for a in up["csr"]) + sum(
+                up[key].nbytes for key in ("node_cells", "nptr", "owner", "dist", "dptr",
+                                           "paths", "pptr", "node_r", "node_c"))
+            upper.append({"clusters": len(up["nptr"]) - 1, "nodes": len(up["node_cells"]),
+                          "intra_edges": up["n_intra"], "transitions": up["n_inter"],
+                          "dropped_intra_edges": up["dropped"], "nodes_expanded": up["work"]})
         return {"clusters": int(self._n_clusters), "entrances": len(self._runs),
                 "transitions": self._n_inter, "intra_edges": self._n_intra,
                 "dropped_intra_edges": self._dropped, **self._build_counts,
-                "path_cells": path_cells,
-                "bytes": int(sum(a.nbytes for a in kept[0]) + sum(a.nbytes for a in kept[1:]))}
+                "path_cells": path_cells, "upper_levels": upper, "bytes": int(size)}
 
     # -- map edits ---------------------------------------------------------------------------
 
@@ -1046,7 +1398,9 @@ class HPAStar(GridPlanner):
         rc = self.grid.check_cells(cells, "cells")
         changed = rc[self._blocked[rc[:, 0], rc[:, 1]] != flag]
         if len(changed) == 0:
-            self.last_update = {"clusters": 0, "groups": 0, "time_s": time.perf_counter() - t0}
+            self.last_update = {"clusters": 0, "groups": 0,
+                                "upper_clusters": [0] * len(self._up),
+                                "time_s": time.perf_counter() - t0}
             return
         self._blocked[changed[:, 0], changed[:, 1]] = flag
         self.grid = OccupancyGrid(self._blocked, resolution=self.grid.resolution,
@@ -1089,8 +1443,17 @@ class HPAStar(GridPlanner):
         self._dist, self._dptr = _splice(self._dist, self._dptr, clusters, dist, dptr)
         self._paths, self._pptr = _splice(self._paths, self._pptr, clusters, paths, pptr)
         self._assemble()
+        # Level l's graph inside a cluster changes only where a cluster or an inter edge below
+        # did, all in ``around``: only the clusters of level l holding one of those redo
+        # their distances (the nodes and the graph are re-assembled, linear, no search).
+        redone = []
+        for i, old in enumerate(self._up):
+            per = old["side"] // self._size  # clusters of level 1 along its side
+            k_up = np.unique(around // n_c // per * old["n_c"] + around % n_c // per)
+            self._up[i] = self._level(i + 2, old, k_up)
+            redone.append(len(k_up))
         self.last_update = {"clusters": len(redo), "groups": len(groups),
-                            "time_s": time.perf_counter() - t0}
+                            "upper_clusters": redone, "time_s": time.perf_counter() - t0}
 
     # -- for drawing -------------------------------------------------------------------------
 
@@ -1139,6 +1502,11 @@ class HPAStar(GridPlanner):
 
     # -- the query ---------------------------------------------------------------------------
 
+    @staticmethod
+    def _lower_ids(up: dict[str, Any], k: int) -> np.ndarray:
+        """The lower-level ids of the nodes of cluster ``k`` of level ``up``."""
+        return up["ids"][up["nptr"][k]:up["nptr"][k + 1]]
+
     def _plan_cells(self, start: tuple[int, int], goal: tuple[int, int],
                     max_expansions: int) -> CellPlan:
         cols = self._blocked.shape[1]
@@ -1169,22 +1537,72 @@ class HPAStar(GridPlanner):
                 if budget <= 0:
                     return CellPlan(Status.BUDGET_EXHAUSTED, _NO_CELLS, math.inf, work, 0)
             ends.append((d_nodes, d_other, k))
-        n = len(self._node_cells)
         (d_s, direct, _), (d_t, _, _) = ends
         ok_s, ok_t = np.isfinite(d_s), np.isfinite(d_t)
-        code, g, parent, order, a_exp, a_gen = _abstract_search(
-            *self._csr, self._node_r, self._node_c,
-            np.arange(self._nptr[ks], self._nptr[ks + 1])[ok_s], d_s[ok_s],
-            np.arange(self._nptr[kt], self._nptr[kt + 1])[ok_t], d_t[ok_t], direct, goal[0],
-            goal[1], self.rule.heuristic_code, budget)
-        closed = order[:a_exp]
-        visited = flat_to_cells(self._node_cells[closed[closed < n]], cols)
-        counters = {"abstract_expansions": int(a_exp)}
+        s_ids = np.arange(self._nptr[ks], self._nptr[ks + 1])[ok_s]
+        t_ids = np.arange(self._nptr[kt], self._nptr[kt + 1])[ok_t]
+        s_w, t_w = d_s[ok_s], d_t[ok_t]
+        # Up the levels: each end's distances to the nodes of its cluster one level up,
+        # from its distances to the nodes below (a Dijkstra in that cluster of the graph
+        # below), and the start-goal distance inside the cluster when both share it.
+        lifts = []
+        a_exp = 0
+        for i, up in enumerate(self._up):
+            lower_csr = self._lower(i + 1)["csr"]
+            side, n_c2, nptr = up["side"], up["n_c"], up["nptr"]
+            kup_s, kup_t = _owner(s, cols, side, n_c2), _owner(t, cols, side, n_c2)
+            got = []
+            for k, ids, w, others, other_w in ((kup_s, s_ids, s_w, t_ids, t_w),
+                                               (kup_t, t_ids, t_w, _NO_IDS, _NO_W)):
+                if k != kup_t:
+                    others, other_w = _NO_IDS, _NO_W
+                targets = self._lower_ids(up, k)
+                code, d, best, via, parent, exp = _lift(
+                    *lower_csr, up["owner"], k, ids, w, targets, others, other_w,
+                    budget)
+                a_exp += int(exp)
+                if code == BUDGET_CODE or (budget >= 0 and budget - int(exp) <= 0):
+                    return CellPlan(Status.BUDGET_EXHAUSTED, _NO_CELLS, math.inf,
+                                    work + a_exp, 0)
+                if budget >= 0:
+                    budget -= int(exp)
+                got.append((d, best, via, parent, k))
+            (d_s, best, via, s_parent, kup_s), (d_t, _, _, t_parent, kup_t) = got
+            if not best < direct:
+                via = -1
+            direct = min(direct, best)
+            ok_s, ok_t = np.isfinite(d_s), np.isfinite(d_t)
+            s_ids = np.arange(nptr[kup_s], nptr[kup_s + 1])[ok_s]
+            t_ids = np.arange(nptr[kup_t], nptr[kup_t + 1])[ok_t]
+            s_w, t_w = d_s[ok_s], d_t[ok_t]
+            lifts.append((s_parent, t_parent, via))
+        top = self._up[-1] if self._up else None
+        csr = top["csr"] if top else self._csr
+        node_r = top["node_r"] if top else self._node_r
+        node_c = top["node_c"] if top else self._node_c
+        n = len(node_r)
+        code, g, parent, order, top_exp, a_gen = _abstract_search(
+            *csr, node_r, node_c, s_ids, s_w, t_ids, t_w, direct, goal[0], goal[1],
+            self.rule.heuristic_code, budget)
+        a_exp += int(top_exp)
+        closed = order[:top_exp]
+        top_cells = top["node_cells"] if top else self._node_cells
+        visited = flat_to_cells(top_cells[closed[closed < n]], cols)
+        counters = {"abstract_expansions": a_exp}
         if code != SOLVED_CODE:
             status = Status.BUDGET_EXHAUSTED if code == BUDGET_CODE else Status.NO_PATH
-            return CellPlan(status, _NO_CELLS, math.inf, work + int(a_exp), int(a_gen),
+            return CellPlan(status, _NO_CELLS, math.inf, work + a_exp, int(a_gen),
                             visited, {**counters, "cell_expansions": work})
         ids = trace_parents(parent, n + 1)
+        unsmoothed = float(g[n + 1])
+        # ... and down again: each level's path becomes one of the level below.
+        for i in range(len(self._up) - 1, -1, -1):
+            up, low = self._up[i], self._lower(i + 1)
+            s_parent, t_parent, via = lifts[i]
+            ids = _descend(ids, up["node_cells"], up["nptr"], up["paths"], up["pptr"], cols,
+                           up["side"], up["n_c"], low["node_cells"], low["nptr"], low["side"],
+                           low["n_c"], s_parent, t_parent, via)
+        n = len(self._node_cells)
         waypoints = np.where(ids == n, s, t)
         inner = ids < n
         waypoints[inner] = self._node_cells[ids[inner]]
@@ -1192,7 +1610,6 @@ class HPAStar(GridPlanner):
                                ids, waypoints, self._nptr, self._paths, self._pptr, self._drs,
                                self._dcs, self._costs, self.rule.heuristic_code)
         work += int(r_exp)
-        unsmoothed = float(g[n + 1])
         cost, checks, shortcuts = unsmoothed, 0, 0
         if self._smooth and len(cells) > 2:
             cells, cost, checks, shortcuts = _smooth(self._blocked, cells,
@@ -1202,4 +1619,4 @@ class HPAStar(GridPlanner):
                         cell_expansions=work, abstract_path=len(ids),
                         shortcut_checks=int(checks), shortcuts=int(shortcuts))
         return CellPlan(Status.SOLVED, flat_to_cells(cells, cols), float(cost),
-                        work + int(a_exp), int(a_gen), visited, counters)
+                        work + a_exp, int(a_gen), visited, counters)

@@ -16,8 +16,11 @@
   the csgraph distance.
 * Smoothing's shortcuts: a shortest grid path (octile or Manhattan) between two cells is
   found exactly when csgraph's distance between them equals the grid distance.
-* Map edits: after ``update_cells`` the planner equals a freshly built one, and reaches
-  exactly what A* on the edited grid reaches.
+* Upper levels: their intra distances and stored chains against networkx on the level-1
+  graph restricted to each cluster; the abstract cost is the same with 1, 2 and 3 levels.
+* Map edits: after ``update_cells`` the planner equals a freshly built one (every level),
+  reaches exactly what A* on the edited grid reaches, and redoes only the clusters next to
+  the edit on every level.
 * The Moving AI optima in ``../shared/benchmarks`` (skipped without them): the small maps
   in full, long scenarios of the 512 x 512 maps sampled.
 """
@@ -111,8 +114,8 @@ def crossings(cells: np.ndarray, size: int) -> int:
 def test_finds_a_path_exactly_when_astar_does_and_stays_within_the_bound(seed):
     grid, size, rule = random_grid(seed)
     smooth = seed % 4 != 0
-    hpa = HPAStar(grid, cluster_size=size, smooth=smooth, connectivity=rule[0],
-                  corner_cutting=rule[1])
+    hpa = HPAStar(grid, cluster_size=size, levels=1 + seed % 3, smooth=smooth,
+                  connectivity=rule[0], corner_cutting=rule[1])
     astar = AStar(grid, connectivity=rule[0], corner_cutting=rule[1])
     fields = {}
     for s, g in free_pairs(grid, 20, seed):
@@ -300,6 +303,64 @@ def test_stored_paths_are_allowed_chains_of_the_in_cluster_distance(seed):
     assert checked > 0 or len(hpa._node_cells) < 2
 
 
+@pytest.mark.parametrize("seed", range(6))
+def test_upper_levels_keep_the_distances_of_the_level_below(seed):
+    """Each upper level's intra distances are networkx's in the level-1 graph restricted to
+    the cluster, its stored chains are paths of that graph of that length, and the query's
+    abstract cost is the same with 1, 2 and 3 levels."""
+    grid, size, rule = random_grid(500 + seed)
+    size = min(size, 4)
+    opts = dict(cluster_size=size, smooth=False, connectivity=rule[0], corner_cutting=rule[1])
+    one, two, three = (HPAStar(grid, levels=k, **opts) for k in (1, 2, 3))
+    graph = one.abstract_graph()
+    cols = grid.shape[1]
+    cell_of = {u: d["cell"] for u, d in graph.nodes(data=True)}
+    node_of = {c[0] * cols + c[1]: u for u, c in cell_of.items()}
+    for level, hpa in ((2, two), (2, three), (3, three)):
+        up = hpa._up[level - 2]
+        side = size * 5 ** (level - 1)
+
+        def owner(cell, side=side):
+            return (cell[0] // side, cell[1] // side)
+
+        checked = 0
+        for k in range(len(up["nptr"]) - 1):
+            cells = up["node_cells"][up["nptr"][k]:up["nptr"][k + 1]]
+            if len(cells) == 0:
+                continue
+            key = owner(divmod(int(cells[0]), cols))
+            sub = graph.subgraph([u for u in graph if owner(cell_of[u]) == key])
+            m = len(cells)
+            for a in range(m):
+                want = nx.single_source_dijkstra_path_length(sub, node_of[int(cells[a])])
+                for b in range(m):
+                    got = up["dist"][up["dptr"][k] + a * m + b] * grid.resolution
+                    w = want.get(node_of[int(cells[b])], math.inf)
+                    assert got == w if math.isinf(w) else abs(got - w) <= 1e-9 * max(1, w)
+                    if a < b and math.isfinite(w):
+                        head = up["pptr"][k]
+                        data = head + m * (m - 1) // 2 + 1
+                        p = _pair_index(a, b, m)
+                        chain = up["paths"][data + up["paths"][head + p]:
+                                            data + up["paths"][head + p + 1]]
+                        ids = [node_of[int(c)] for c in chain]
+                        assert ids[0] == node_of[int(cells[a])]
+                        assert ids[-1] == node_of[int(cells[b])]
+                        assert all(owner(cell_of[u]) == key for u in ids)
+                        cost = sum(sub[u][v]["weight"] for u, v in zip(ids[:-1], ids[1:]))
+                        assert abs(cost - w) <= 1e-9 * max(1.0, w)
+                        checked += 1
+        assert checked > 0 or len(up["node_cells"]) < 2
+    for s, g in free_pairs(grid, 15, seed):
+        r1, r2, r3 = (h.query(world(s), world(g)) for h in (one, two, three))
+        assert r1.status is r2.status is r3.status
+        if r1.ok:
+            want = r1.stats.extra["unsmoothed_cost"]
+            for r in (r2, r3):
+                assert abs(r.stats.extra["unsmoothed_cost"] - want) <= 1e-9 * max(1.0, want)
+                check_path(r, grid, rule, s, g)
+
+
 def grid_distance(a, b, rule) -> float:
     dr, dc = abs(a[0] - b[0]), abs(a[1] - b[1])
     if rule[0] == 4:
@@ -346,12 +407,19 @@ def same_planner(a: HPAStar, b: HPAStar) -> None:
     np.testing.assert_array_equal(a._paths, b._paths)
     np.testing.assert_array_equal(a._pptr, b._pptr)
     np.testing.assert_array_equal(a.grid.blocked, b.grid.blocked)
+    assert len(a._up) == len(b._up)
+    for up_a, up_b in zip(a._up, b._up, strict=True):
+        for key in ("node_cells", "nptr", "ids", "owner", "dist", "dptr", "paths", "pptr"):
+            np.testing.assert_array_equal(up_a[key], up_b[key], err_msg=key)
+        for x, y in zip(up_a["csr"], up_b["csr"], strict=True):
+            np.testing.assert_array_equal(x, y)
 
 
 @pytest.mark.parametrize("seed", range(8))
 def test_update_cells_equals_a_fresh_build_and_astar_reachability(seed):
     grid, size, rule = random_grid(200 + seed)
-    opts = dict(cluster_size=size, connectivity=rule[0], corner_cutting=rule[1])
+    opts = dict(cluster_size=size, levels=2 + seed % 2, connectivity=rule[0],
+                corner_cutting=rule[1])
     hpa = HPAStar(grid, **opts)
     rng = np.random.default_rng(seed)
     rows, cols = grid.shape
@@ -389,6 +457,20 @@ def test_update_cells_rebuilds_only_the_touched_clusters():
     hpa.update_cells([(r, 30) for r in range(50)], blocked=True)
     assert hpa.query(world((0, 0)), world((0, 49))).status is Status.NO_PATH
     assert AStar(hpa.grid).query(world((0, 0)), world((0, 49))).status is Status.NO_PATH
+    # Level 2 (clusters of 50 cells, 2 x 2 of them): an edit redoes the level-2 clusters
+    # holding the edited cluster or its neighbours, and only those.
+    big = OccupancyGrid(np.zeros((100, 100), bool))
+    hpa = HPAStar(big, cluster_size=10, levels=2)
+    assert hpa.build_stats.extra["upper_levels"][0]["clusters"] == 4
+    hpa.update_cells([(25, 25)], blocked=True)
+    assert hpa.last_update["clusters"] == 1 and hpa.last_update["upper_clusters"] == [1]
+    hpa.update_cells([(45, 25)], blocked=True)  # next to the level-2 border below it
+    assert hpa.last_update["upper_clusters"] == [2]
+    hpa.update_cells([(45, 45)], blocked=True)  # next to the level-2 corner
+    assert hpa.last_update["upper_clusters"] == [4]
+    hpa.update_cells([(45, 45)], blocked=True)
+    assert hpa.last_update["upper_clusters"] == [0]
+    same_planner(hpa, HPAStar(hpa.grid, cluster_size=10, levels=2))
 
 
 # -- queries leave the planner alone; ends, budgets, bad input ------------------------------
@@ -448,6 +530,9 @@ def test_bad_input_is_a_typed_error_naming_the_value():
     for bad in (0, 1, -3, 2.5, True, "10", None):
         with pytest.raises(InvalidOptionError, match="cluster_size"):
             HPAStar(grid, cluster_size=bad)
+    for bad in (0, -1, 1.5, True, "2", None):
+        with pytest.raises(InvalidOptionError, match="levels"):
+            HPAStar(grid, levels=bad)
     for bad in (1, "yes", None):
         with pytest.raises(InvalidOptionError, match="smooth"):
             HPAStar(grid, smooth=bad)
@@ -488,6 +573,8 @@ def test_registry_flags_and_build_stats():
     assert stats.extra["clusters"] == 9 and len(hpa.cluster_bounds()) == 9
     assert stats.extra["bytes"] > 0 and stats.extra["intra_edges"] > 0
     assert "cluster_size=10" in repr(hpa) and "smooth=True" in repr(hpa)
+    assert "levels=2" in repr(hpa) and hpa.levels == 2
+    assert stats.extra["upper_levels"][0]["clusters"] == 1
 
 
 # -- the Moving AI optima ------------------------------------------------------------------
@@ -530,23 +617,31 @@ def test_small_movingai_maps_every_scenario(name):
 
 
 #: The 512 x 512 maps, with bounds on the mean and worst ratio to the optimum after
-#: smoothing on the long scenarios below (clusters of 48, the size the docstring advises for
-#: maps of this size): the issue's target (1 % on
-#: average) and the worst measured plus a margin. Measured: mean 1.0079 and worst 1.0117
-#: on random512-10-0, 1.0054 and 1.0066 on AR0011SR, 1.0 on the other two.
-LARGE = {"random512-10-0": (1.01, 1.02), "maze512-1-0": (1.001, 1.001),
-         "8room_000": (1.001, 1.001), "AR0011SR": (1.01, 1.01)}
+#: smoothing on the long scenarios below, per setting: the default (clusters of 10, two
+#: levels) and one level of clusters of 48. Where the setting meets the issue's target
+#: (1 % on average) the bound is the target, else the measured value plus a margin; the
+#: worst is the measured one plus a margin. Measured, default: mean 1.0169 and worst 1.0216
+#: on random512-10-0 (over the target: see the README), 1.0085 and 1.0130 on 8room_000,
+#: 1.0002 and 1.0018 on AR0011SR, 1.0 on the maze; clusters of 48: 1.0079 and 1.0117,
+#: 1.0054 and 1.0066 on AR0011SR, 1.0 on the other two.
+LARGE = {
+    ("random512-10-0", "default"): (1.02, 1.025), ("maze512-1-0", "default"): (1.001, 1.001),
+    ("8room_000", "default"): (1.01, 1.02), ("AR0011SR", "default"): (1.01, 1.01),
+    ("random512-10-0", "c48"): (1.01, 1.02), ("maze512-1-0", "c48"): (1.001, 1.001),
+    ("8room_000", "c48"): (1.001, 1.001), ("AR0011SR", "c48"): (1.01, 1.01),
+}
+SETTINGS = {"default": {}, "c48": {"cluster_size": 48, "levels": 1}}
 
 
 @requires_benchmarks
-@pytest.mark.parametrize("name", sorted(LARGE))
-def test_long_scenarios_of_the_512_maps(name):
+@pytest.mark.parametrize(("name", "setting"), sorted(LARGE))
+def test_long_scenarios_of_the_512_maps(name, setting):
     grid = load_grid(name)
     scens = load_scenarios(name)
     top = max(s.bucket for s in scens)
     longs = [s for s in scens if s.bucket >= top - 9]
     pick = np.random.default_rng(sum(map(ord, name))).choice(len(longs), 12, replace=False)
-    hpa = HPAStar(grid, cluster_size=48)
+    hpa = HPAStar(grid, **SETTINGS[setting])
     ratios, raw = [], []
     for i in sorted(pick):
         s = longs[i]
@@ -558,6 +653,6 @@ def test_long_scenarios_of_the_512_maps(name):
         assert res.cost >= want - tolerance(name, want)
         ratios.append(res.cost / want)
         raw.append(res.stats.extra["unsmoothed_cost"] / want)
-    mean_bound, worst_bound = LARGE[name]
+    mean_bound, worst_bound = LARGE[name, setting]
     assert np.mean(ratios) <= mean_bound and max(ratios) <= worst_bound
     assert all(r >= q - 1e-12 for r, q in zip(raw, ratios, strict=True))
