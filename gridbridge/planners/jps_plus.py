@@ -13,7 +13,8 @@ the diagonal's parts reaches a straight jump point: the no-corner-cutting rules 
 :mod:`gridbridge.planners.jps`, evaluated on the same move table. Each direction's table is
 one raster pass in which a cell's entry follows from its neighbour's, so the build costs a
 few operations per cell and direction. A query expands a node by reading its row of the
-table (16 bytes) and the move table's bits of the node and of the cell behind it (for the
+table (16 bytes, copied next to the node's search state so that both come in one cache
+line) and the move table's bits of the node and of the cell behind it (for the
 forced neighbours), never scanning the grid.
 
 The goal is not a jump point, so a query tests it at each jump (the *target in range*
@@ -44,6 +45,7 @@ The tables are a snapshot of the map: an edited grid needs a new planner.
 
 from __future__ import annotations
 
+import functools
 import time
 from typing import Any, ClassVar
 
@@ -141,36 +143,76 @@ def fill_jump_tables(masks, rows, cols, offsets, drs, dcs, jump):
                 jump[u, k] = nxt + 1 if nxt > 0 else nxt - 1
 
 
-#: One query's state of a cell: cost so far, parent, and a stamp ``state * 16 + came``
+#: One query's record of a cell: cost so far, parent, a stamp ``state * 16 + came``
 #: (``state`` ``2 e`` open or ``2 e + 1`` closed in query ``e``; ``came`` the direction the
-#: node was entered in, 8 for the start). One record keeps a node's state on one cache line.
-NODE = np.dtype([("g", np.float64), ("stamp", np.int32), ("parent", np.int32)], align=True)
+#: node was entered in, 8 for the start), and a copy of the cell's row of the jump table. A
+#: search over precomputed jumps spends its time waiting for memory, not computing: the
+#: first touch of a cell (a successor's record) and its jump row (when it is expanded) were
+#: two cache misses on two 4 MB arrays at 512 x 512; side by side in 32 bytes they are one.
+NODE = np.dtype([("g", np.float64), ("stamp", np.int32), ("parent", np.int32),
+                 ("jump", np.int16, (8,))], align=True)
+
+
+def _node_dtype(jump: np.ndarray) -> np.dtype:
+    """:data:`NODE`, with the jump row in the jump table's integer type (int32 on grids
+    too wide for int16)."""
+    if jump.dtype == np.int16:
+        return NODE
+    return np.dtype([("g", np.float64), ("stamp", np.int32), ("parent", np.int32),
+                     ("jump", jump.dtype, (8,))], align=True)
+
+
+@nb.njit(cache=True, inline="always")
+def _passes_through(masks, offsets, drs, dcs, v, k):
+    """Whether node ``v``, entered moving in direction ``k``, is an *intermediate* node: one
+    with at most one way on (a turn or dead end of a corridor), which a jump may expand as
+    soon as it reaches it instead of queueing it (see :func:`jps_plus_search`).
+
+    Expanding diagonally entered nodes early too (Harabor and Grastien, ICAPS'14) was
+    measured and left out: on random512-10-0 it raised the expansions by 60 % (the straight
+    jumps of nodes the search would never have taken) for no fewer heap pops that mattered.
+    """
+    dirs = successors(masks, offsets, drs, dcs, v, k)
+    return dirs & (dirs - 1) == 0
 
 
 @nb.njit(cache=True, nogil=True)
-def jps_plus_search(jump, masks, cols, offsets, drs, dcs, source, target, max_exp, boxes,
-                    bounded, nodes, epoch, order, stack, heap):
+def jps_plus_search(masks, cols, offsets, drs, dcs, source, target, max_exp, boxes,
+                    bounded, nodes, epoch, order, stack, stack_g, heap):
     """A* over jump points read from the tables, from flat cell ``source`` to ``target``.
 
     With ``bounded`` a jump from ``u`` in direction ``k`` is skipped unless the goal lies in
     ``boxes[u, k]`` (``row_min, row_max, col_min, col_max``). ``nodes`` (:data:`NODE`
     records, one per cell) hold the search's state where their stamp belongs to this query
     (``epoch[0]``, incremented here), so nothing of the grid's size is allocated or cleared;
-    ``order`` (an entry per cell), ``stack`` and ``heap`` are the caller's buffers too (a
-    :class:`_QueryState`), so that no buffer is reassigned in the loop (see
+    ``order`` (the expansion order), ``stack``, ``stack_g`` and ``heap`` are the caller's
+    buffers too (a :class:`_QueryState`), so that no buffer is reassigned in the loop (see
     :class:`~gridbridge.planners.base.SearchScratch`).
 
-    A successor whose ``f`` equals that of the node expanded is expanded next without
-    passing through the heap (it is as good as the heap's best: ``f`` never decreases along
-    a path under the consistent octile heuristic); toward an open goal most successors are.
+    Two kinds of successor bypass the open list, which is where the time of a search over
+    precomputed jumps goes:
+
+    * an *intermediate* node (:func:`_passes_through`) is expanded at once, with the cost
+      it was reached at, and stays open: it may be reached more cheaply later, and is then
+      expanded again. Expanding a node early only generates real paths early, so every
+      node is still closed with its optimal cost; the open list receives its successors
+      instead of it (in a maze, most jump points are corridor turns with one way on);
+    * a successor whose ``f`` equals that of the node taken from the heap is closed and
+      expanded next (it is as good as the heap's best: ``f`` never decreases along a path
+      under the consistent octile heuristic); toward an open goal most successors are.
+
+    Both wait on ``stack`` (the flat cell times 2, plus 1 for an early expansion) with the
+    cost they were pushed at in ``stack_g``, so an entry overtaken by a cheaper one is
+    skipped.
 
     Returns
     -------
     code, cost, cells, jumps, visited, n_expanded, generated, pruned
         ``cells`` is every cell of the path and ``jumps`` its nodes (int arrays (K, 2) and
         (J, 2) of ``(row, col)``, start first, empty unless solved); ``visited`` holds the
-        expanded nodes in order. ``code`` is :data:`~gridbridge.planners.base.GROW_CODE`
-        when ``stack`` or ``heap`` ran out of room (grow them and search again).
+        expanded nodes in order (an intermediate node once per expansion). ``code`` is
+        :data:`~gridbridge.planners.base.GROW_CODE` when ``order``, ``stack`` or ``heap``
+        ran out of room (grow them and search again).
     """
     e = epoch[0] + 1
     if 2 * e + 1 >= 2**26:
@@ -180,6 +222,9 @@ def jps_plus_search(jump, masks, cols, offsets, drs, dcs, source, target, max_ex
     epoch[0] = e
     is_open = np.int32(2 * e)
     is_closed = np.int32(2 * e + 1)
+    room_order = order.shape[0]
+    room_stack = stack.shape[0]
+    room_heap = heap.shape[0]
     depth = 0
     tr = target // cols
     tc = target - tr * cols
@@ -195,17 +240,32 @@ def jps_plus_search(jump, masks, cols, offsets, drs, dcs, source, target, max_ex
     while size > 0 or depth > 0:
         if depth > 0:
             depth -= 1
-            u = stack[depth]
+            entry = stack[depth]
+            u = entry >> 1
             gu = nodes[u].g
+            if gu < stack_g[depth]:
+                continue  # overtaken: a cheaper entry for u was (or will be) handled
+            st = nodes[u].stamp
+            if st >> 4 == is_closed:
+                continue
+            came = st & 15
+            if entry & 1 == 0:
+                nodes[u].stamp = is_closed * 16 + came
         else:
-            u, gu, size = heap_pop(heap, size)
+            u, gh, size = heap_pop(heap, size)
+            st = nodes[u].stamp
+            if st >> 4 == is_closed:
+                continue
+            gu = nodes[u].g
+            if gu < gh:
+                continue  # a stale entry: u was expanded early at a lower cost since
             ru = u // cols
             fu = gu + octile(ru, u - ru * cols, tr, tc)
-        st = nodes[u].stamp
-        if st >> 4 == is_closed:
-            continue
-        came = st & 15
-        nodes[u].stamp = is_closed * 16 + came
+            came = st & 15
+            nodes[u].stamp = is_closed * 16 + came
+        if expanded == room_order:
+            status = GROW_CODE
+            break
         order[expanded] = u
         expanded += 1
         if u == target:
@@ -224,7 +284,7 @@ def jps_plus_search(jump, masks, cols, offsets, drs, dcs, source, target, max_ex
                             or tc < boxes[u, k, 2] or tc > boxes[u, k, 3]):
                 pruned += 1
                 continue
-            d = np.int64(jump[u, k])
+            d = np.int64(nodes[u].jump[k])
             reach = d if d > 0 else -d
             er = (tr - ru) * drs[k]  # how far the goal lies along each part of the move
             ec = (tc - cu) * dcs[k]
@@ -254,17 +314,26 @@ def jps_plus_search(jump, masks, cols, offsets, drs, dcs, source, target, max_ex
                 nodes[v].g = gv
                 nodes[v].parent = u
                 nodes[v].stamp = is_open * 16 + k
-                rv = v // cols
-                fv = gv + octile(rv, v - rv * cols, tr, tc)
                 generated += 1
-                if fv <= fu + 1e-12 * (abs(fu) + abs(fv) + 1.0):
-                    if depth == stack.shape[0]:
+                if v != target and _passes_through(masks, offsets, drs, dcs, v, k):
+                    if depth == room_stack:
                         status = GROW_CODE
                         break
-                    stack[depth] = v
+                    stack[depth] = 2 * v + 1
+                    stack_g[depth] = gv
+                    depth += 1
+                    continue
+                rv = v // cols
+                fv = gv + octile(rv, v - rv * cols, tr, tc)
+                if fv <= fu + 1e-12 * (abs(fu) + abs(fv) + 1.0):
+                    if depth == room_stack:
+                        status = GROW_CODE
+                        break
+                    stack[depth] = 2 * v
+                    stack_g[depth] = gv
                     depth += 1
                 else:
-                    if size == heap.shape[0]:
+                    if size == room_heap:
                         status = GROW_CODE
                         break
                     size = heap_push(heap, size, fv, gv, v)
@@ -536,9 +605,14 @@ class JPSPlus(GridPlanner):
     ``build_stats.extra`` holds ``jump_table_s`` and ``jump_table_bytes_per_cell``, with
     goal bounding ``bounding_s``, ``bounding_bytes_per_cell``, ``bounding_searches`` (one
     per free cell) and ``bounding_expansions``, and ``bytes_per_cell``: those tables plus
-    one query's per-cell state (24 bytes: a node record and a place in the expansion
-    order), which the planner keeps between queries instead of allocating it for each (a
-    query on another thread meanwhile takes one of its own).
+    one query's per-cell state (40 bytes: a 32-byte node record holding a copy of the
+    cell's jump row, and a place in the expansion order), which the planner keeps between
+    queries instead of allocating it for each (a query on another thread meanwhile takes one
+    of its own).
+
+    A query expands *intermediate* nodes (entered along a corridor with at most one way on)
+    as soon as a jump reaches them instead of queueing them, so ``stats.expansions`` may
+    count such a node more than once (once per cost it was reached at).
 
     Examples
     --------
@@ -618,9 +692,10 @@ class JPSPlus(GridPlanner):
         self._boxes.setflags(write=False)
         # One query's state, made here so that the build's memory counts it; a query on
         # another thread meanwhile takes one of its own from the pool.
-        self._scratch = ScratchPool(_QueryState, rows * cols)
-        self._scratch.give(_QueryState(rows * cols))
-        extra["bytes_per_cell"] = (extra["jump_table_bytes_per_cell"] + NODE.itemsize + 8
+        self._scratch = ScratchPool(functools.partial(_QueryState, self._jump), rows * cols)
+        self._scratch.give(_QueryState(self._jump, rows * cols))
+        node_bytes = _node_dtype(self._jump).itemsize
+        extra["bytes_per_cell"] = (extra["jump_table_bytes_per_cell"] + node_bytes + 8
                                    + extra.get("bounding_bytes_per_cell", 0))
         self._extra = extra
 
@@ -656,13 +731,13 @@ class JPSPlus(GridPlanner):
         try:
             while True:
                 status, cost, cells, jumps, visited, expanded, generated, pruned = \
-                    jps_plus_search(self._jump, m.masks, cols, m.offsets, m.drs, m.dcs,
+                    jps_plus_search(m.masks, cols, m.offsets, m.drs, m.dcs,
                                     source, target, max_expansions, self._boxes,
                                     self.goal_bounding, state.nodes, state.epoch,
-                                    state.order, state.stack, state.heap)
+                                    state.order, state.stack, state.stack_g, state.heap)
                 if status != GROW_CODE:
                     break
-                state.grow()
+                state.grow(expanded)
         finally:
             self._scratch.give(state)
         extra: dict[str, Any] = {"pruned": int(pruned)} if self.goal_bounding else {}
@@ -673,26 +748,33 @@ class JPSPlus(GridPlanner):
 
 
 class _QueryState:
-    """One query's per-cell state (:data:`NODE` records) and its stamp counter, kept
-    between queries in the planner's :class:`~gridbridge.planners.base.ScratchPool`, with
-    the search's buffers (expansion order, stack, open list): allocating and freeing 16
-    bytes per cell for every query (the page faults on first touch) costs as much as a whole
-    JPS+ search on a 512 x 512 map, and the stamps make clearing unnecessary. The buffers
+    """One query's per-cell records (:data:`NODE`, the jump rows copied in once) and its
+    stamp counter, kept between queries in the planner's
+    :class:`~gridbridge.planners.base.ScratchPool`, with the search's buffers (expansion
+    order, stack, open list): allocating and filling 32 bytes per cell for every query costs
+    more than a whole JPS+ search on a 512 x 512 map, and the stamps make clearing
+    unnecessary. The buffers
     are never grown inside the search (see :class:`~gridbridge.planners.base.SearchScratch`
     for why): a query that fills one stops, :meth:`grow` doubles it, and the query runs
     again."""
 
-    __slots__ = ("nodes", "epoch", "order", "stack", "heap")
+    __slots__ = ("nodes", "epoch", "order", "stack", "stack_g", "heap")
 
-    def __init__(self, n: int) -> None:
-        self.nodes = np.zeros(n, NODE)
+    def __init__(self, jump: np.ndarray, n: int) -> None:
+        self.nodes = np.zeros(n, _node_dtype(jump))
+        self.nodes["jump"] = jump
         self.epoch = np.zeros(1, np.int64)
         self.order = np.empty(max(n, 1), np.int64)
         self.stack = np.empty(256, np.int64)
+        self.stack_g = np.empty(256, np.float64)
         self.heap = np.empty((1024, 3), np.float64)
 
-    def grow(self) -> None:
-        """Twice the room in ``stack`` and ``heap`` (for a query that ran out of it and
-        starts again)."""
+    def grow(self, expanded: int) -> None:
+        """Twice the room in ``stack`` and ``heap``, and in ``order`` when the query had
+        filled it with ``expanded`` nodes (only intermediate nodes expanded again and again
+        can do that), for a query that ran out of room and starts again."""
+        if expanded >= len(self.order):
+            self.order = np.empty(2 * len(self.order), np.int64)
         self.stack = np.empty(2 * len(self.stack), np.int64)
+        self.stack_g = np.empty(len(self.stack), np.float64)
         self.heap = np.empty((2 * len(self.heap), 3), np.float64)

@@ -222,6 +222,53 @@ def test_goal_bounding_on_crops_of_moving_ai_maps(name, corner):
                           free_pairs(grid, 150, seed=len(name)))
 
 
+def corridor_maze(seed: int, cells: int = 7, loops: float = 0.3) -> OccupancyGrid:
+    """A maze of 1-cell corridors (a random spanning tree of a ``cells`` x ``cells`` lattice,
+    carved with walls between) with a share ``loops`` of the other walls opened: corridor
+    turns are the intermediate nodes JPS+ expands at once, and the loops reach them again
+    at other costs."""
+    rng = np.random.default_rng(seed)
+    size = 2 * cells + 1
+    blocked = np.ones((size, size), bool)
+    seen = np.zeros((cells, cells), bool)
+    stack = [(0, 0)]
+    seen[0, 0] = True
+    blocked[1, 1] = False
+    while stack:
+        r, c = stack[-1]
+        nxt = [(r + dr, c + dc) for dr, dc in ((0, 1), (1, 0), (0, -1), (-1, 0))
+               if 0 <= r + dr < cells and 0 <= c + dc < cells and not seen[r + dr, c + dc]]
+        if not nxt:
+            stack.pop()
+            continue
+        nr, nc = nxt[rng.integers(len(nxt))]
+        seen[nr, nc] = True
+        blocked[2 * nr + 1, 2 * nc + 1] = False
+        blocked[r + nr + 1, c + nc + 1] = False
+        stack.append((nr, nc))
+    walls = [(r, c) for r in range(1, size - 1) for c in range(1, size - 1)
+             if blocked[r, c] and (r % 2) != (c % 2)]
+    for i in rng.choice(len(walls), size=int(loops * len(walls)), replace=False):
+        blocked[walls[i]] = False
+    return OccupancyGrid(blocked)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_every_pair_in_corridor_mazes_with_loops(seed):
+    # Turns and dead ends of corridors are expanded as soon as a jump reaches them, and stay
+    # open: through a loop a turn is often reached again more cheaply, from its other side.
+    grid = corridor_maze(seed, loops=(0.0, 0.15, 0.4)[seed % 3])
+    check_every_pair(grid, [JPSPlus(grid), JPSPlus(grid, goal_bounding=True)], most=1500)
+
+
+def test_query_records_carry_the_jump_rows():
+    grid = random_grid(17, low=10, high=20)
+    p = JPSPlus(grid)
+    p.query(*(world(c) for c in free_pairs(grid, 1, seed=0)[0]))
+    records = p._scratch[0].nodes
+    np.testing.assert_array_equal(records["jump"], p.jump_distances.reshape(-1, 8))
+
+
 # -- tables ---------------------------------------------------------------------------------
 
 
@@ -344,11 +391,11 @@ def test_docstring_example_and_build_stats():
     assert res.stats.extra["jump_points"].tolist() == [[2, 0], [0, 0], [0, 4], [2, 4], [2, 3]]
     plain = JPSPlus(grid).build_stats.extra
     assert plain["goal_bounding"] is False and "bounding_s" not in plain
-    assert plain["jump_table_bytes_per_cell"] == 16 and plain["bytes_per_cell"] == 40
+    assert plain["jump_table_bytes_per_cell"] == 16 and plain["bytes_per_cell"] == 56
     bounded = JPSPlus(grid, goal_bounding=True)
     extra = bounded.build_stats.extra
     assert extra["bounding_searches"] == int(grid.free.sum()) == 11
-    assert extra["bounding_bytes_per_cell"] == 64 and extra["bytes_per_cell"] == 104
+    assert extra["bounding_bytes_per_cell"] == 64 and extra["bytes_per_cell"] == 120
     assert extra["bounding_s"] >= 0 and bounded.build_stats.time_s >= extra["bounding_s"]
     assert JPSPlus(grid).bounding_boxes is None
     assert "goal_bounding=True" in repr(bounded)
