@@ -30,9 +30,9 @@ from typing import Any, ClassVar
 import numba as nb
 import numpy as np
 
-from polyplan.core import BuildStats, Plan, check_int
+from polyplan.core import BuildStats, Plan, check_int, check_xy
 from polyplan.kernels.paths import end_path
-from polyplan.kernels.segments import segment_blocked
+from polyplan.kernels.segments import SegmentArrays, segment_blocked
 from polyplan.maps import PolygonMap
 from polyplan.meshes.mesh_planner import MeshPlanner
 from polyplan.meshes.navmesh import NavMesh
@@ -87,14 +87,17 @@ def _refine(sx, sy, cand, pos, D, pred, gx, gy, seg):
 
 @nb.njit(cache=True)
 def _answer(sx, sy, x0, y0, inv_w, inv_h, nx, ny, ptr, bcells, vertices, flat, start, tol,
-            cell_ptr, cell_nodes, pos, D, pred, gx, gy, seg):
+            cell_ptr, cell_nodes, pos, D, pred, gx, gy, edges, cells, items, grid, seg_tol):
     """A whole query after the checks: ``(start cell, path, length, tests, generated)``;
     the cell is -1 when no cell holds the start, the path empty when the exact field must
-    answer (see the module)."""
+    answer (see the module). The arguments are the start, the :class:`Locator`'s fields,
+    the cells' corner nodes, the goal's field and the :class:`SegmentArrays`' fields, one by
+    one: numba reads a tuple's fields at about twice the cost of plain arguments."""
     cs = locate_point(x0, y0, inv_w, inv_h, nx, ny, ptr, bcells, vertices, flat, start, tol,
                       sx, sy)
     if cs < 0:
         return cs, np.empty((0, 2)), np.inf, 0, 0
+    seg = SegmentArrays(edges, cells, items, grid, seg_tol)
     cand = cell_nodes[cell_ptr[cs]:cell_ptr[cs + 1]]
     (path, length), tests, straight = _refine(sx, sy, cand, pos, D, pred, gx, gy, seg)
     # The straight segment generates nothing; a refined path came from the corners.
@@ -178,18 +181,22 @@ class MeshRefinement(MeshPlanner):
     def __repr__(self) -> str:
         return f"MeshRefinement({self.pmap!r}) with {self.mesh!r}"
 
+    def _check_ends(self, start: Any, goal: Any) -> tuple[np.ndarray, np.ndarray]:
+        # The start is located (and so checked) by the kernel. A cached goal is its field's
+        # own checked array (the same floats); any other goal is checked when its field is
+        # built, in _plan.
+        s = check_xy(start, "start")
+        entry = self.field._cached(goal)
+        return s, (entry.goal if entry is not None else check_xy(goal, "goal"))
+
     def _plan(self, s: np.ndarray, t: np.ndarray, budget: int) -> Plan:
-        # The goal is checked by its field (when it is built; a cached goal is the same
-        # floats), and a goal in the start's cell is in sight: only the start is located.
         entry, cached = self.field._field_of(t)
-        loc = self._locator
-        pos = self._pos
         sx, sy = s.tolist()
         gx, gy = t.tolist()
+        # A goal in the start's cell is in sight, so only the start is located.
         cs, path, length, tests, generated = _answer(
-            sx, sy, loc.x0, loc.y0, loc.inv_w, loc.inv_h, loc.nx, loc.ny, loc.ptr,
-            loc.cells, loc.vertices, loc.flat, loc.start, loc.tol, self._cell_ptr,
-            self._cell_nodes, pos, entry.arrays.D, entry.pred, gx, gy, self._seg)
+            sx, sy, *self._locator, self._cell_ptr, self._cell_nodes, self._pos,
+            entry.arrays.D, entry.pred, gx, gy, *self._seg)
         if cs < 0:
             # In no cell: this raises, and asks the map to say where the start lies.
             self.mesh.locate_ends(s, t, self.pmap)

@@ -431,7 +431,17 @@ class GoalField(PolygonPlanner):
     # -- the per-goal field ---------------------------------------------------------------
 
     def _cached(self, goal: Any) -> _Field | None:
-        """The cached field of exactly this goal, or None."""
+        """The cached field of exactly this goal, or None (also for a goal that is not a
+        pair of finite numbers, which the caller's check then words)."""
+        tp = type(goal)
+        # The usual goals, a pair of floats or a checked array, are keys as they are or in
+        # one step: the array route of as_xy costs more than the lookup. No key holds a NaN
+        # or an infinity, so such a goal finds nothing and goes on to its check.
+        if tp is tuple and len(goal) == 2 and type(goal[0]) is float \
+                and type(goal[1]) is float:
+            return self._fields.get(goal)
+        if tp is np.ndarray and goal.shape == (2,) and goal.dtype == np.float64:
+            return self._fields.get(tuple(goal.tolist()))
         g = as_xy(goal)
         return None if g is None else self._fields.get(tuple(g.tolist()))
 
@@ -537,7 +547,7 @@ class GoalField(PolygonPlanner):
 
     def _check_ends(self, start: Any, goal: Any) -> tuple[np.ndarray, np.ndarray]:
         s = as_xy(start)
-        if s is None or not self._free(s[0], s[1]):
+        if s is None or not self._free(*s.tolist()):
             # The message for a bad start, or a point within the map's tolerance.
             s = self.pmap.check_point(start, "start")
         entry = self._cached(goal)
@@ -545,10 +555,7 @@ class GoalField(PolygonPlanner):
 
     def _plan(self, s: np.ndarray, t: np.ndarray, budget: int) -> Plan:
         # t is the cached goal's own array when _check_ends found it (checked already).
-        entry = self._fields.get(tuple(t.tolist()))
-        cached = entry is not None
-        if not cached:
-            entry, cached = self._field_of(t)
+        entry, cached = self._field_of(t)
         sx, sy = s.tolist()
         a, tests, pops, generated, path, length = _answer(sx, sy, *entry.kernel_args, budget)
         extra = {"visibility_checks": tests, "field_cached": cached,

@@ -69,3 +69,20 @@ def test_no_path_and_bad_points():
 def test_registered_and_in_the_protocol():
     assert polyplan.PLANNERS["mesh_refinement"] is MeshRefinement
     assert not MeshRefinement.optimal and not MeshRefinement.symmetric
+
+
+def test_a_cached_goal_in_any_spelling_gives_a_fresh_planners_answer():
+    pmap = polyplan.datasets.load("office")
+    warm = MeshRefinement(pmap)
+    pts = pmap.sample_free(12, seed=5)
+    goal = tuple(map(float, pts[0]))
+    warm.query(tuple(map(float, pts[1])), goal)
+    for spelling in (goal, list(goal), np.array(goal)):
+        for s in pts[2:]:
+            got, fresh = warm.query(s, spelling), MeshRefinement(pmap).query(s, goal)
+            assert got.stats.extra["field_cached"]
+            np.testing.assert_array_equal(got.path, fresh.path)
+            assert got.length == fresh.length
+            assert_path_valid(pmap, got, s, goal)
+    with pytest.raises(InvalidQueryError, match="goal"):
+        warm.query(tuple(pts[1]), (float("nan"), 1.0))

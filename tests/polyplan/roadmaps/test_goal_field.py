@@ -261,3 +261,28 @@ def test_region_label_is_the_last_vertex_of_the_visibility_graph_path(map_name):
         assert shapely.dwithin(region, shapely.Point(s), 1e-9)
         checked += 1
     assert checked >= min(20, len(centres))
+
+
+def test_every_spelling_of_a_cached_goal_finds_its_field():
+    # The lookup takes a pair of floats as its key directly; every other spelling of the
+    # same point goes through the checked array route and must find the same field.
+    pmap = polyplan.datasets.load("office")
+    gf = GoalField(pmap)
+    vg = polyplan.VisibilityGraph(pmap)
+    start, goal = (2.0, 2.0), (27.0, 17.0)
+    first = gf.query(start, goal)
+    entry = gf._cached(goal)
+    assert entry is not None and not first.stats.extra["field_cached"]
+    for spelling in ([27.0, 17.0], (27, 17), (np.float64(27.0), np.float64(17.0)),
+                     np.array([27.0, 17.0]), np.array([27, 17])):
+        assert gf._cached(spelling) is entry
+        res = gf.query((3.0, 18.0), spelling)
+        assert res.stats.extra["field_cached"]
+        assert tuple(res.path[-1]) == goal
+        assert_same_length(res, vg.query((3.0, 18.0), goal))
+    assert gf._cached((27.0, 17.5)) is None
+    for bad in ((float("nan"), 17.0), (27.0, math.inf), ("x", 17.0), (27.0,)):
+        assert gf._cached(bad) is None
+        with pytest.raises(InvalidQueryError, match="goal"):
+            gf.query(start, bad)
+    assert len(gf._fields) == 1
