@@ -214,8 +214,7 @@ def _builder(spec: PlannerSpec, prepared: Prepared) -> tuple[Callable[[], Any], 
             a = p.query(s, t)
             if a.path is None:
                 return "no_path", None, math.inf, a.expansions, 0, dict(a.extra or {})
-            return ("solved", a.path, path_length(a.path), a.expansions, 0,
-                    dict(a.extra or {}))
+            return "solved", a.path, path_length(a.path), a.expansions, 0, a.extra or {}
 
         return (lambda: cls(space, **opts)), check, 0.0, setup_s, peer_answer
     cls = planner_class(spec.name)
@@ -241,10 +240,9 @@ def _builder(spec: PlannerSpec, prepared: Prepared) -> tuple[Callable[[], Any], 
 
     def answer(p, s, t):
         r = p.query(s, t)
-        counters = {k: v for k, v in r.stats.extra.items()
-                    if isinstance(v, int | float | bool | str)}
+        # The counters are filtered when the row is written, after the clock stops.
         status = "solved" if r.status is Status.SOLVED else str(r.status)
-        return status, r, r.length, r.stats.expansions, r.stats.generated, counters
+        return status, r, r.length, r.stats.expansions, r.stats.generated, r.stats.extra
 
     return ((lambda: setting.build(setting.space, **opts)), setting.check_map, compile_s,
             setup_s, answer)
@@ -439,45 +437,57 @@ def run_task(prepared: Prepared, spec: PlannerSpec, *, repetitions: int = 1,
         pass  # the timed loop records it
     common["first_query_s"] = time.perf_counter() - t0
     walls = prepared.pmap.free_space.boundary if clearance else None
+    # Every query is answered and timed first, its path checked only after the last: the
+    # checks (GEOS on the whole map) between timed queries would evict the caches a query
+    # runs on, and add the same ~20 us to every query of every planner.
     timeouts = 0
+    answers: list[tuple[int, int, Any]] = []
     for k in spec.picks(len(prepared.queries)):
         q = prepared.queries[k]
         for rep in range(repetitions):
             if timeouts >= TIMEOUTS_BEFORE_SKIP:
-                rows.append(_row(prepared, spec, k, rep, "skipped", **common,
-                                 note=f"{TIMEOUTS_BEFORE_SKIP} timeouts in a row"))
+                answers.append((k, rep, None))
                 continue
             t0 = time.perf_counter()
             try:
-                status, path, length, expansions, generated, counters = answer(
-                    planner, q.start, q.goal)
+                got = answer(planner, q.start, q.goal)
             except InvalidQueryError as exc:
-                rows.append(_row(prepared, spec, k, rep, "invalid_query", **common,
-                                 query_s=time.perf_counter() - t0,
-                                 note=" ".join(str(exc).split())))
+                answers.append((k, rep, (exc, time.perf_counter() - t0)))
                 continue
             query_s = time.perf_counter() - t0
-            note = ""
-            if query_s > time_limit:
-                timeouts += 1
-                status, length, note = "timeout", math.inf, f"over {time_limit:g} s"
-            else:
-                timeouts = 0
-                if status == "solved":
-                    try:
-                        assert_path_valid(check, path, q.start, q.goal)
-                    except AssertionError as exc:
-                        status, note = "invalid_path", str(exc).splitlines()[0]
-            measured = {}
-            if walls is not None and status == "solved":
-                pts = path.path if hasattr(path, "path") else path
-                measured["clearance"], measured["mean_clearance"] = _clearances(walls, pts)
-            rows.append(_row(prepared, spec, k, rep, status, length, **common, **measured,
-                             expansions=int(expansions), generated=int(generated),
-                             counters=json.dumps(counters, sort_keys=True),
-                             query_s=query_s, note=note))
+            timeouts = timeouts + 1 if query_s > time_limit else 0
+            answers.append((k, rep, (got, query_s)))
         if tick is not None:
             tick(repetitions)
+    for k, rep, done in answers:
+        q = prepared.queries[k]
+        if done is None:
+            rows.append(_row(prepared, spec, k, rep, "skipped", **common,
+                             note=f"{TIMEOUTS_BEFORE_SKIP} timeouts in a row"))
+            continue
+        got, query_s = done
+        if isinstance(got, InvalidQueryError):
+            rows.append(_row(prepared, spec, k, rep, "invalid_query", **common,
+                             query_s=query_s, note=" ".join(str(got).split())))
+            continue
+        status, path, length, expansions, generated, extra = got
+        counters = {c: v for c, v in extra.items() if isinstance(v, int | float | bool | str)}
+        note = ""
+        if query_s > time_limit:
+            status, length, note = "timeout", math.inf, f"over {time_limit:g} s"
+        elif status == "solved":
+            try:
+                assert_path_valid(check, path, q.start, q.goal)
+            except AssertionError as exc:
+                status, note = "invalid_path", str(exc).splitlines()[0]
+        measured = {}
+        if walls is not None and status == "solved":
+            pts = path.path if hasattr(path, "path") else path
+            measured["clearance"], measured["mean_clearance"] = _clearances(walls, pts)
+        rows.append(_row(prepared, spec, k, rep, status, length, **common, **measured,
+                         expansions=int(expansions), generated=int(generated),
+                         counters=json.dumps(counters, sort_keys=True),
+                         query_s=query_s, note=note))
     return rows
 
 
