@@ -91,7 +91,6 @@ from polyplan.kernels.geometry import tangent_at
 from polyplan.kernels.heap import heap_grow, heap_new, heap_pop, heap_push
 from polyplan.kernels.segments import first_blocking_edge
 from polyplan.kernels.shadow_scan import MARGIN_TOLERANCES as _MARGIN_TOLERANCES
-from polyplan.kernels.shadow_scan import ScanCells as _Cells
 from polyplan.kernels.shadow_scan import ScanScratch as _Scan
 from polyplan.kernels.shadow_scan import View as _View
 from polyplan.kernels.shadow_scan import grown_scan as _grown_scan
@@ -107,9 +106,12 @@ __all__ = ["MinimalConstruct"]
 _UNKNOWN, _FREE, _BLOCKED = 0, 1, 2
 
 #: Default of ``scan_above``: up to this many graph nodes, rings are joined as in the paper,
-#: which is the cheaper way while the graph is small (the few rings a query inserts on maps
-#: of a few thousand vertices stay below it).
-SCAN_ABOVE = 384
+#: which is the cheaper way while the graph is small (the few small rings most queries on
+#: small maps insert stay below it). Measured side by side on the shipped maps, random
+#: worlds and vectorised Moving AI maps: 64 is as fast as 384 on the small maps and up to
+#: 1.5x faster on the large ones, where joining the first rings to every node makes
+#: thousands of blocked edges.
+SCAN_ABOVE = 64
 
 
 class _Corners(NamedTuple):
@@ -270,9 +272,9 @@ def _join_ring(G, r, rings, mc, tol):
 
 
 @nb.njit(cache=True)
-def _start_scanning(G, rings, mc, seg):
+def _start_scanning(G, rings):
     """What a query needs once it scans: the graph with its vertex-to-node map and scan
-    bounds, the cells and the scans' scratch."""
+    bounds, and the scans' scratch."""
     vnode = np.full(rings.vertices.shape[0], -1, np.int64)
     for k in range(G.count[0]):
         if G.vert[k] >= 0:
@@ -280,7 +282,7 @@ def _start_scanning(G, rings, mc, seg):
     n = G.x.shape[0]
     G = _Graph(G.x, G.y, G.vert, G.g, G.gc, G.parent, G.pedge, G.pc, np.full(n, -np.inf),
                np.full(n, np.inf), G.head, vnode, G.hto, G.hnext, G.hedge, G.state, G.count)
-    return G, _scan_cells(rings.vertices, mc.corners, seg), _new_scan()
+    return G, _new_scan()
 
 
 @nb.njit(cache=True, inline="always")
@@ -361,7 +363,7 @@ def _expand_by_scan(G, heap, size, u, key, fs, tx, ty, rings, mc, cells, seg, op
 
 
 @nb.njit(cache=True)
-def _search(sx, sy, tx, ty, rings, mc, seg, opts):
+def _search(sx, sy, tx, ty, rings, mc, cells, seg, opts):
     tol = seg.tol
     G = _new_graph(2 + mc.corners.shape[0], 64)
     _add_node(G, -1, sx, sy)
@@ -370,12 +372,10 @@ def _search(sx, sy, tx, ty, rings, mc, seg, opts):
     inserted = np.zeros(mc.ring_ptr.shape[0] - 1, np.bool_)
     scanning = opts.scan_above == 0
     # Empty until the query scans (most small queries never do).
-    cells = _Cells(np.zeros(1, np.int64), np.empty(0, np.int64), np.zeros(1, np.int64),
-                   np.zeros(2, np.int64), np.ones(1, np.int64))
     sc = _Scan(np.empty((0, 3)), np.empty(0), np.empty(0), np.empty(0), np.empty(0),
                np.empty(0, np.int64), np.zeros(1, np.int64))
     if scanning:
-        G, cells, sc = _start_scanning(G, rings, mc, seg)
+        G, sc = _start_scanning(G, rings)
     else:
         e = _new_edge(G)
         _link(G, 0, 1, e)
@@ -429,7 +429,7 @@ def _search(sx, sy, tx, ty, rings, mc, seg, opts):
                             # already closed were joined by the rings inserted so far;
                             # scanning them now joins them to everything they see.
                             scanning = True
-                            G, cells, sc = _start_scanning(G, rings, mc, seg)
+                            G, sc = _start_scanning(G, rings)
                             for w in range(G.count[0]):
                                 if G.gc[w] < np.inf:
                                     G, heap, size, sc, pushed, fresh = _expand_by_scan(
@@ -532,7 +532,7 @@ class MinimalConstruct(PolygonPlanner):
     ----------
     pmap : PolygonMap
         The map; it is not copied.
-    scan_above : int, default 384
+    scan_above : int, default 64
         Graph size (nodes, start and goal included) up to which an inserted ring's corners
         are joined to every node, as in the paper; a ring that would take the graph past it
         switches the query to joining each expanded node to the corners it sees. ``0``
@@ -595,6 +595,8 @@ class MinimalConstruct(PolygonPlanner):
             a.setflags(write=False)
         self._corners = _Corners(ring, ring_ptr, corners, is_corner)
         self._margin = _MARGIN_TOLERANCES * pmap.tolerance
+        self._cells = _scan_cells(pmap.ring_arrays.vertices, corners,
+                                  pmap.segment_index.arrays)
         self.build_stats = BuildStats.since(t0, obstacle_edges=len(ring), rings=n_rings,
                                             corners=len(corners))
 
@@ -605,7 +607,7 @@ class MinimalConstruct(PolygonPlanner):
     def _plan(self, s: np.ndarray, t: np.ndarray, budget: int) -> Plan:
         opts = _Options(budget, self.scan_above, self._margin)
         status, px, py, c = _search(float(s[0]), float(s[1]), float(t[0]), float(t[1]),
-                                    self.pmap.ring_arrays, self._corners,
+                                    self.pmap.ring_arrays, self._corners, self._cells,
                                     self.pmap.segment_index.arrays, opts)
         (expansions, generated, tests, rings, nodes, edges, blocked, reparented, reopened,
          scans) = (int(v) for v in c)

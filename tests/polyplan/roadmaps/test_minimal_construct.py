@@ -46,9 +46,10 @@ from polyplan.testing import assert_path_valid, assert_same_length
 RTOL = 1e-9
 
 #: The two ways of joining the lazy graph: rings joined to every node (the paper's way, the
-#: default on small graphs), nodes joined to what a scan finds they see (from the start),
-#: and a switch from the first to the second after the first few corners.
-MODES = {"join": SCAN_ABOVE, "scan": 0, "switch": 6}
+#: default on small graphs; here never left), nodes joined to what a scan finds they see
+#: (from the start), a switch from the first to the second after the first few corners, and
+#: the default switch.
+MODES = {"join": 10**9, "scan": 0, "switch": 6, "default": SCAN_ABOVE}
 
 
 def agree(pmap: PolygonMap, queries, mc: MinimalConstruct | None = None,
@@ -442,7 +443,7 @@ def world_points(pmap: PolygonMap, seed: int, n: int) -> np.ndarray:
 #: (worlds, points per world) per mode: 250 x 40 points give 195,000 queries joined as in
 #: the paper (the worlds 76, 83, 103 and 116 held the 10 routes the search once missed);
 #: the scanning modes run fewer.
-DIFFERENTIAL = {"join": (250, 40), "scan": (60, 30), "switch": (60, 30)}
+DIFFERENTIAL = {"join": (250, 40), "scan": (60, 30), "switch": (60, 30), "default": (100, 30)}
 
 
 @pytest.mark.parametrize("mode", MODES)
