@@ -4,10 +4,16 @@ The grid is cut into square *clusters* of ``cluster_size`` cells (the last row a
 clusters may be smaller). The build finds, on every border between two neighbouring
 clusters, the *entrances*: the maximal runs of border rows (or columns) where the cells on
 both sides are free. An entrance shorter than 6 cells gets one *transition* (a pair of
-facing cells, one on each side) in its middle, a longer one two, at its ends (the paper's
-threshold). The transition cells are the nodes of the *abstract graph*; each transition is an
-edge of cost 1 between its two cells (an *inter* edge), and the nodes of one cluster are
-joined by *intra* edges whose costs are their exact shortest distances inside the cluster,
+facing cells, one on each side) in its middle, a longer one one at each end (the paper's
+threshold) and, between them, as few more as keep consecutive transitions at most
+:data:`SPACING` (8) cells apart, evenly spread. The paper's two per entrance suit its
+clusters of 10; along the borders of larger clusters an open entrance is up to a cluster's
+side long, and a path that crosses it far from both ends would drag up to half of it aside
+(on the game map AR0011SR, clusters of 32 with two transitions per entrance were 1.1 %
+above the optimum on average, with the spacing 0.05 %). The transition cells are the
+nodes of the *abstract graph*; each transition is an edge of cost 1 between its two cells
+(an *inter* edge), and the nodes of one cluster are joined by *intra* edges whose costs are
+their exact shortest distances inside the cluster,
 under the same movement rule as everything else (:class:`~gridbridge.moves.MovementRule`:
 octile steps, no corner cutting by default). The in-cluster distances come from the compiled
 Dijkstra of :func:`gridbridge.planners.best_first.best_first`, run on the cluster's own move
@@ -133,8 +139,13 @@ from polyplan.kernels.paths import trace_parents
 
 __all__ = ["HPAStar"]
 
-#: Entrances at least this long get two transitions (at their ends), shorter ones one.
+#: Entrances at least this long get transitions at their ends (the paper's threshold),
+#: shorter ones one in the middle.
 TWO_TRANSITIONS = 6
+
+#: Between the ends of a long entrance, transitions are spread evenly at most this many cells
+#: apart, so that no crossing of a long entrance drags more than half of it aside.
+SPACING = 8
 
 #: A cluster of level l + 1 is GROUP x GROUP clusters of level l.
 GROUP = 5
@@ -176,6 +187,25 @@ def _open(blocked, vertical, fixed, t):
     if vertical:
         return not blocked[t, fixed - 1] and not blocked[t, fixed]
     return not blocked[fixed - 1, t] and not blocked[fixed, t]
+
+
+@nb.njit(cache=True, inline="always")
+def _transition_count(length):
+    """How many transitions an entrance of ``length`` cells gets: one below
+    :data:`TWO_TRANSITIONS`, else its two ends and as few between as keep consecutive ones at
+    most :data:`SPACING` cells apart."""
+    if length < TWO_TRANSITIONS:
+        return 1
+    return 1 + max(1, (length - 1 + SPACING - 1) // SPACING)
+
+
+@nb.njit(cache=True, inline="always")
+def _transition_offset(length, count, j):
+    """The offset along its entrance of transition ``j`` of ``count``: the middle cell for
+    one, else evenly spread from the first cell to the last."""
+    if count == 1:
+        return (length - 1) // 2
+    return (j * (length - 1) + (count - 1) // 2) // (count - 1)
 
 
 @nb.njit(cache=True)
@@ -248,17 +278,12 @@ def _group_links(blocked, size, gids, diagonal, corner_cutting):
                 across = 1 if vertical else cols
                 along = cols if vertical else 1
                 length = end - start + 1
-                if length < TWO_TRANSITIONS:
-                    a = a0 + ((length - 1) // 2) * along
+                count = _transition_count(length)
+                for j in range(count):
+                    a = a0 + _transition_offset(length, count, j) * along
                     links[nl, 0] = a
                     links[nl, 1] = a + across
                     nl += 1
-                else:
-                    links[nl, 0] = a0
-                    links[nl, 1] = a0 + across
-                    links[nl + 1, 0] = a1
-                    links[nl + 1, 1] = a1 + across
-                    nl += 2
         elif diagonal:
             g = gid - n_v - n_h
             ci = g // (n_c - 1)
@@ -1122,14 +1147,20 @@ class HPAStar(GridPlanner):
         memory grow with them (each cluster keeps the paths between its nodes), and so does
         the start and goal insertion (a Dijkstra over a cluster each). On the long scenarios
         of the four 512 x 512 Moving AI maps (random clutter, a maze, rooms, a game map),
-        one level of clusters of 48 gave the shortest paths (smoothed: 0.7 % above the
-        optimum on average on random512-10-0, 0.5 % on AR0011SR, optimal on the other two;
-        with 10: 1.5 %, 0.05 %, 0.9 % on 8room_000, optimal on the maze).
+        measured side by side with two levels, smoothed, mean ratio to the optimum: clusters
+        of 10: 1.0157 on random512-10-0, 1.0094 on 8room_000, 1.0005 on AR0011SR, 1.0 on the
+        maze; of 32 (within 1 % on all four, so choose 32 on maps of this size): 1.0071,
+        1.0, 1.0005, 1.0, with queries faster too (fewer, larger
+        clusters: the abstract search, which is most of a query, closes fewer nodes), at
+        builds of up to 2.5 s. 8room_000's walls lie on every 64th cell, so clusters of 32
+        (and 16) line up with them, a luck of that map: clusters of 30 gave 1.0031 there
+        (1.0082 on random512-10-0, 1.0005 on AR0011SR).
     levels : int, default 2
         Number of abstraction levels (>= 1); level l + 1 groups :data:`GROUP` x
         :data:`GROUP` clusters of level l (see the module docstring). The abstract
         distances, so the paths, are the same for every value; the search is not. On the
-        maps above with clusters of 10, measured side by side: one level 2.8-13x faster
+        maps above with clusters of 10 (and two transitions per long entrance), measured
+        side by side: one level 2.8-13x faster
         than A* in the median, two levels 5.6-20x (builds up to 1.1 s and 33 MB kept),
         three levels 3.5-27x (slower than two on random512-10-0, builds up to 2 s).
     smooth : bool, default True

@@ -8,7 +8,8 @@
 * A bound: with ``X`` the number of cluster changes along an optimal (A*) path, every
   border crossing can be moved to a transition of its entrance by walking along the
   entrance, there and back, at most ``m`` cells each way (``m`` follows from the threshold
-  6), plus ``2 - sqrt 2`` where a diagonal crossing becomes two orthogonal steps. So
+  6 and the spacing of the transitions on long entrances), plus ``2 - sqrt 2`` where a
+  diagonal crossing becomes two orthogonal steps. So
   ``unsmoothed_cost <= optimum + X * (2 m + 2 - sqrt 2)``, and smoothing only shortens.
 * The abstract graph: its intra edges and the query's abstract cost are checked against
   csgraph distances inside each cluster and networkx's Dijkstra on the drawn graph; the
@@ -42,7 +43,13 @@ from helpers.oracles import oracle_field, step_allowed_oracle
 
 from gridbridge import AStar, OccupancyGrid
 from gridbridge.planners.base import PLANNERS
-from gridbridge.planners.hpa_star import TWO_TRANSITIONS, HPAStar, _pair_index, _shortest_cells
+from gridbridge.planners.hpa_star import (
+    SPACING,
+    TWO_TRANSITIONS,
+    HPAStar,
+    _pair_index,
+    _shortest_cells,
+)
 from polyplan import InvalidOptionError, InvalidQueryError, Status, path_length
 
 TOL = 1e-9
@@ -97,8 +104,12 @@ def detour_per_crossing(size: int, rule) -> float:
     """The bound's extra cost per border crossing (see the module docstring)."""
     m = 0
     for length in range(1, size + 1):
-        ends = [(length - 1) // 2] if length < TWO_TRANSITIONS else [0, length - 1]
-        m = max(m, max(min(abs(i - t) for t in ends) for i in range(length)))
+        if length < TWO_TRANSITIONS:
+            m = max(m, length // 2)  # the middle cell of a short entrance
+        else:
+            # both ends and evenly spread between, gaps of at most SPACING cells
+            gaps = math.ceil((length - 1) / SPACING)
+            m = max(m, math.ceil((length - 1) / gaps) // 2)
     return 2 * m + (2 - SQRT2 if rule[0] == 8 else 0.0)
 
 
@@ -207,6 +218,24 @@ def test_entrances_are_maximal_runs_with_one_or_two_transitions():
     # one in the middle of each short run, both ends of the long one
     assert rows_used == [0, 2, 7, 13, 18]
     assert all(a[1] == 11 and b == (a[0], 12) for a, b in inter)
+
+
+@pytest.mark.parametrize("length", [6, 8, 9, 13, 17, 32])
+def test_long_entrances_get_transitions_at_both_ends_and_at_most_spacing_apart(length):
+    # One vertical border (columns 31 | 32 of a 32 x 64 grid, clusters of 32) open over
+    # ``length`` rows from row 3 (or all 32).
+    blocked = np.zeros((32, 64), bool)
+    first = 0 if length == 32 else 3
+    blocked[:, 31] = True
+    blocked[first:first + length, 31] = False
+    hpa = HPAStar(OccupancyGrid(blocked), cluster_size=32)
+    graph = hpa.abstract_graph()
+    rows = sorted(min(graph.nodes[u]["cell"], graph.nodes[v]["cell"])[0]
+                  for u, v, k in graph.edges(data="kind") if k == "inter")
+    assert rows[0] == first and rows[-1] == first + length - 1
+    gaps = np.diff(rows)
+    assert len(rows) == 1 + math.ceil((length - 1) / SPACING)  # as few as the spacing allows
+    assert gaps.max() <= SPACING and gaps.max() - gaps.min() <= 1  # evenly spread
 
 
 # -- the abstract graph against csgraph and networkx ---------------------------------------
@@ -597,7 +626,9 @@ def check_cells_vectorised(blocked: np.ndarray, cells: np.ndarray) -> float:
                                   "random-64-64-10"])
 def test_small_movingai_maps_every_scenario(name):
     grid = load_grid(name)
-    hpa = HPAStar(grid)
+    # Clusters of 10 (the paper's, the default) explicitly: larger ones would cover a
+    # 32 x 32 map with one cluster and test nothing of the hierarchy.
+    hpa = HPAStar(grid, cluster_size=10)
     astar = AStar(grid)
     per = detour_per_crossing(hpa.cluster_size, (8, False))
     ratios = []
@@ -612,25 +643,29 @@ def test_small_movingai_maps_every_scenario(name):
         assert res.stats.extra["unsmoothed_cost"] <= want + x * per + tolerance(name, want)
         if want > 0:
             ratios.append(res.cost / want)
-    # Measured: mean 1.004 to 1.021, so a change in the method shows.
-    assert np.mean(ratios) <= 1.03
+    # Measured: mean 1.0000 to 1.0099, so a change in the method shows.
+    assert np.mean(ratios) <= 1.02
 
 
 #: The 512 x 512 maps, with bounds on the mean and worst ratio to the optimum after
-#: smoothing on the long scenarios below, per setting: the default (clusters of 10, two
-#: levels) and one level of clusters of 48. Where the setting meets the issue's target
-#: (1 % on average) the bound is the target, else the measured value plus a margin; the
-#: worst is the measured one plus a margin. Measured, default: mean 1.0169 and worst 1.0216
-#: on random512-10-0 (over the target: see the README), 1.0085 and 1.0130 on 8room_000,
-#: 1.0002 and 1.0018 on AR0011SR, 1.0 on the maze; clusters of 48: 1.0079 and 1.0117,
-#: 1.0054 and 1.0066 on AR0011SR, 1.0 on the other two.
+#: smoothing on the long scenarios below, per setting: the default (the paper's clusters of
+#: 10, two levels), clusters of 32 (two levels) and one level of clusters of 48. Where the
+#: setting meets the issue's target (1 % on average) the mean bound is the target, else the
+#: measured value plus a margin; the worst is the measured one plus a margin. Measured,
+#: default: mean 1.0163 and worst 1.0216 on random512-10-0, 1.0085 and 1.0130 on 8room_000;
+#: clusters of 32: 1.0066 and 1.0100 on random512-10-0, 1.0 on the other three; clusters of
+#: 48: 1.0052 and 1.0083 on random512-10-0, 1.0002 and 1.0018 on AR0011SR, 1.0 on the other
+#: two.
 LARGE = {
     ("random512-10-0", "default"): (1.02, 1.025), ("maze512-1-0", "default"): (1.001, 1.001),
-    ("8room_000", "default"): (1.01, 1.02), ("AR0011SR", "default"): (1.01, 1.01),
-    ("random512-10-0", "c48"): (1.01, 1.02), ("maze512-1-0", "c48"): (1.001, 1.001),
-    ("8room_000", "c48"): (1.001, 1.001), ("AR0011SR", "c48"): (1.01, 1.01),
+    ("8room_000", "default"): (1.01, 1.015), ("AR0011SR", "default"): (1.01, 1.01),
+    ("random512-10-0", "c32"): (1.01, 1.015), ("maze512-1-0", "c32"): (1.001, 1.001),
+    ("8room_000", "c32"): (1.01, 1.005), ("AR0011SR", "c32"): (1.01, 1.005),
+    ("random512-10-0", "c48"): (1.01, 1.012), ("maze512-1-0", "c48"): (1.001, 1.001),
+    ("8room_000", "c48"): (1.001, 1.001), ("AR0011SR", "c48"): (1.01, 1.005),
 }
-SETTINGS = {"default": {}, "c48": {"cluster_size": 48, "levels": 1}}
+SETTINGS = {"default": {}, "c32": {"cluster_size": 32},
+            "c48": {"cluster_size": 48, "levels": 1}}
 
 
 @requires_benchmarks
