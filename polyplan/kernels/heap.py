@@ -52,7 +52,12 @@ def heap_grow(heap):
     """A copy of the heap with twice the room."""
     n = heap.shape[0]
     out = np.empty((2 * n, 3), np.float64)
-    out[:n] = heap
+    # Element by element: a slice assignment would compile numba's shape-mismatch error
+    # (its string formatting), 5 s of a first run's compile for a copy that cannot fail.
+    for i in range(n):
+        out[i, 0] = heap[i, 0]
+        out[i, 1] = heap[i, 1]
+        out[i, 2] = heap[i, 2]
     return out
 
 

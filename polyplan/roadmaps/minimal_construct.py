@@ -91,6 +91,7 @@ from polyplan.kernels.geometry import tangent_at
 from polyplan.kernels.heap import heap_grow, heap_new, heap_pop, heap_push
 from polyplan.kernels.segments import first_blocking_edge
 from polyplan.kernels.shadow_scan import MARGIN_TOLERANCES as _MARGIN_TOLERANCES
+from polyplan.kernels.shadow_scan import Corners as _ScanCorners
 from polyplan.kernels.shadow_scan import ScanScratch as _Scan
 from polyplan.kernels.shadow_scan import View as _View
 from polyplan.kernels.shadow_scan import grown_scan as _grown_scan
@@ -314,7 +315,10 @@ def _expand_by_scan(G, heap, size, u, key, fs, tx, ty, rings, mc, cells, seg, op
         upto = fu + 4.0 * (max(done, key) - fu)
     view = _View(G.x[u], G.y[u], G.vert[u], fx, fy, tx, ty, gu, done, upto)
     while True:
-        k, nxt = _scan(view, rings, mc, cells, seg, opts.margin, sc)
+        # The visibility graph's build makes the same call (same argument types, none a
+        # literal), so the scan is compiled, and cached, once for both.
+        k, nxt = _scan(view, rings, _ScanCorners(mc.is_corner), cells, seg, opts.margin, sc,
+                       np.bool_(True), np.int64(-1))
         if k >= 0:
             break
         sc = _grown_scan(sc)
