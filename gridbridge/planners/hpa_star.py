@@ -133,6 +133,7 @@ from gridbridge.planners.base import CellPlan, GridPlanner, register
 from gridbridge.planners.best_first import best_first as grid_best_first
 from polyplan.core import BUDGET_CODE, NO_PATH_CODE, SOLVED_CODE, Status, check_flag, check_int
 from polyplan.core.result import BuildStats
+from polyplan.kernels.arrays import grown as _grown
 from polyplan.kernels.csr import csr_from_edges
 from polyplan.kernels.heap import heap_new, heap_pop, heap_push, heap_room
 from polyplan.kernels.paths import trace_parents
@@ -408,6 +409,26 @@ def _step_cost(u, v, cols):
     return SQRT2 if u // cols != v // cols and u % cols != v % cols else 1.0
 
 
+@nb.njit(cache=True, inline="always")
+def _room_for(paths, used, more):
+    """``paths``, or a copy with twice the room needed, so that ``more`` items fit after the
+    first ``used``."""
+    if used + more > paths.shape[0]:
+        return _grown(paths, 2 * (used + more))
+    return paths
+
+
+@nb.njit(cache=True)
+def _distance_blocks(nptr):
+    """The pointers and storage of per-cluster m x m distance blocks for the clusters whose
+    nodes are ``nptr`` (CSR pointers): ``(dptr, dist)``, ``dist`` uninitialised."""
+    dptr = np.zeros(nptr.shape[0], np.int64)
+    for i in range(nptr.shape[0] - 1):
+        m = nptr[i + 1] - nptr[i]
+        dptr[i + 1] = dptr[i] + m * m
+    return dptr, np.empty(dptr[-1], np.float64)
+
+
 @nb.njit(cache=True)
 def _cluster_distances(shape, size, table, start, clusters, nodes, nptr, drs, dcs, costs):
     """Per cluster of ``clusters``, the in-cluster distances (cells) between its nodes
@@ -422,11 +443,7 @@ def _cluster_distances(shape, size, table, start, clusters, nodes, nptr, drs, dc
     the end of the header. Also returns the number of cells expanded."""
     rows, cols = shape
     n_c = (cols + size - 1) // size
-    dptr = np.zeros(clusters.shape[0] + 1, np.int64)
-    for i in range(clusters.shape[0]):
-        m = nptr[i + 1] - nptr[i]
-        dptr[i + 1] = dptr[i] + m * m
-    dist = np.empty(dptr[-1], np.float64)
+    dptr, dist = _distance_blocks(nptr)
     pptr = np.zeros(clusters.shape[0] + 1, np.int64)
     paths = np.empty(1024, np.int32)
     used = 0
@@ -436,10 +453,7 @@ def _cluster_distances(shape, size, table, start, clusters, nodes, nptr, drs, dc
         m = nptr[i + 1] - lo
         head = used
         n_pairs = m * (m - 1) // 2
-        if used + n_pairs + 1 > paths.shape[0]:
-            grown = np.empty(2 * (used + n_pairs + 1), np.int32)
-            grown[:used] = paths[:used]
-            paths = grown
+        paths = _room_for(paths, used, n_pairs + 1)
         used += n_pairs + 1
         paths[head] = 0
         if m == 0:
@@ -465,10 +479,7 @@ def _cluster_distances(shape, size, table, start, clusters, nodes, nptr, drs, dc
                 dist[base + b * m + a] = d
                 if d < np.inf:
                     loc = trace_parents(parent, lb)
-                    if used + loc.shape[0] > paths.shape[0]:
-                        grown = np.empty(2 * (used + loc.shape[0]), np.int32)
-                        grown[:used] = paths[:used]
-                        paths = grown
+                    paths = _room_for(paths, used, loc.shape[0])
                     paths[used:used + loc.shape[0]] = loc
                     used += loc.shape[0]
                 p += 1
@@ -772,10 +783,7 @@ def _refine(shape, size, table, start, ids, waypoints, nptr, paths, pptr, drs, d
             for j in range(1, loc.shape[0]):
                 lr = loc[j] // width
                 piece[j - 1] = (r0 + lr) * cols + c0 + loc[j] - lr * width
-        if used + piece.shape[0] > out.shape[0]:
-            grown = np.empty(2 * (used + piece.shape[0]), np.int64)
-            grown[:used] = out[:used]
-            out = grown
+        out = _room_for(out, used, piece.shape[0])
         out[used:used + piece.shape[0]] = piece
         used += piece.shape[0]
     return out[:used].copy(), work
@@ -848,10 +856,7 @@ def _smooth(blocked, path, connectivity, corner_cutting):
             cells = path[i:good + 1]
         else:
             shortcuts += 1
-        if n + cells.shape[0] > out.shape[0]:
-            grown = np.empty(2 * (n + cells.shape[0]), np.int64)
-            grown[:n] = out[:n]
-            out = grown
+        out = _room_for(out, n, cells.shape[0])
         out[n:n + cells.shape[0] - 1] = cells[1:]
         n += cells.shape[0] - 1
         # A shortest grid path is never dearer than the stretch of path it replaces.
@@ -902,10 +907,7 @@ def _restricted(indptr, indices, weights, owner, k, seeds, seed_d, g, parent, ma
         u = seeds[i]
         if seed_d[i] < g[u]:
             if g[u] == np.inf:
-                if nt == touched.shape[0]:
-                    grown = np.empty(2 * nt, np.int64)
-                    grown[:nt] = touched[:nt]
-                    touched = grown
+                touched = _room_for(touched, nt, 1)
                 touched[nt] = u
                 nt += 1
             g[u] = seed_d[i]
@@ -929,10 +931,7 @@ def _restricted(indptr, indices, weights, owner, k, seeds, seed_d, g, parent, ma
             gv = gu + weights[q]
             if gv < g[v]:
                 if g[v] == np.inf:
-                    if nt == touched.shape[0]:
-                        grown = np.empty(2 * nt, np.int64)
-                        grown[:nt] = touched[:nt]
-                        touched = grown
+                    touched = _room_for(touched, nt, 1)
                     touched[nt] = v
                     nt += 1
                 g[v] = gv
@@ -952,11 +951,7 @@ def _level_distances(indptr, indices, weights, owner, lower_cells, clusters, ids
     n = indptr.shape[0] - 1
     g = np.full(n, np.inf)
     parent = np.full(n, -1, np.int64)
-    dptr = np.zeros(clusters.shape[0] + 1, np.int64)
-    for i in range(clusters.shape[0]):
-        m = nptr[i + 1] - nptr[i]
-        dptr[i + 1] = dptr[i] + m * m
-    dist = np.empty(dptr[-1], np.float64)
+    dptr, dist = _distance_blocks(nptr)
     pptr = np.zeros(clusters.shape[0] + 1, np.int64)
     paths = np.empty(1024, np.int32)
     used = 0
@@ -967,10 +962,7 @@ def _level_distances(indptr, indices, weights, owner, lower_cells, clusters, ids
         m = nptr[i + 1] - lo
         head = used
         n_pairs = m * (m - 1) // 2
-        if used + n_pairs + 1 > paths.shape[0]:
-            grown = np.empty(2 * (used + n_pairs + 1), np.int32)
-            grown[:used] = paths[:used]
-            paths = grown
+        paths = _room_for(paths, used, n_pairs + 1)
         used += n_pairs + 1
         paths[head] = 0
         base = dptr[i]
@@ -987,10 +979,7 @@ def _level_distances(indptr, indices, weights, owner, lower_cells, clusters, ids
                 dist[base + b * m + a] = d
                 if d < np.inf:
                     chain = trace_parents(parent, ids[lo + b])
-                    if used + chain.shape[0] > paths.shape[0]:
-                        grown = np.empty(2 * (used + chain.shape[0]), np.int32)
-                        grown[:used] = paths[:used]
-                        paths = grown
+                    paths = _room_for(paths, used, chain.shape[0])
                     for j in range(chain.shape[0]):
                         paths[used + j] = lower_cells[chain[j]]
                     used += chain.shape[0]
@@ -1092,10 +1081,7 @@ def _descend(ids, node_cells, nptr, paths, pptr, cols, side, n_c, lower_cells, l
             extra = 1
         else:
             extra = 0
-        if used + piece.shape[0] + extra > out.shape[0]:
-            grown = np.empty(2 * (used + piece.shape[0] + extra), np.int64)
-            grown[:used] = out[:used]
-            out = grown
+        out = _room_for(out, used, piece.shape[0] + extra)
         out[used:used + piece.shape[0]] = piece
         used += piece.shape[0]
         if extra:
