@@ -51,18 +51,32 @@ def planner_class(name: str) -> type:
 #: A first query slower than this means numba is compiling, not loading from its cache.
 _COLD_S = 1.0
 
+#: The class a first run probes the cache with when it is among those to warm: its kernels
+#: compile in about 3 s (so a cold cache shows) and serve most grid planners (the shared
+#: best-first search), where probing with the first class could mean 45 s of compiling in
+#: this process before the children start.
+_PROBE = "astar"
+
+#: Classes whose kernels compile longest, measured on a cold cache (seconds on one core:
+#: the visibility graph 44 and Minimal Construct 23, which share the shadow scan, so one
+#: child compiles both; HPA* 34, Polyanya 24, the Voronoi roadmap 16, experience graphs 15).
+#: The children take them first, so that no long compile starts last.
+_SLOW = (("visibility_graph", "minimal_construct"), ("hpa_star",), ("polyanya",),
+         ("voronoi_roadmap",), ("egraph",))
+
 
 def warm_up(classes: Iterable[type] = (), *, workers: int | None = None
             ) -> dict[type, float]:
     """Build each planner class and answer one query on a tiny map, the first time in this
     process; returns the seconds each one's first query took (default: every grid planner).
 
-    When the first class turns out to be compiling (the first run after an install: numba's
-    cache is empty), the others are compiled in up to ``workers`` child processes at once
-    (default: the machine's cores, at most 4), each filling numba's cache for its classes,
-    and then loaded here from the cache: the first run waits about one core's share of the
-    compile time instead of all of it. With ``workers=1``, or when no child process can be
-    started, everything compiles here.
+    When the probe class (:data:`_PROBE`, A*, when it is among them; else the first) turns
+    out to be compiling (the first run after an install: numba's cache is empty), the others
+    are compiled in up to ``workers`` child processes at once (default: the machine's cores,
+    at most 4), the slowest first (:data:`_SLOW`), each filling numba's cache for its
+    classes, and then loaded here from the cache: the first run waits about one core's share
+    of the compile time instead of all of it. With ``workers=1``, or when no child process
+    can be started, everything compiles here.
 
     Examples
     --------
@@ -72,12 +86,27 @@ def warm_up(classes: Iterable[type] = (), *, workers: int | None = None
     """
     todo = [cls for cls in (classes or PLANNERS.values()) if cls not in _FIRST]
     if todo:
-        _warm_here(todo[:1])
-        n = min(workers or os.cpu_count() or 1, 4, len(todo) - 1)
-        if _FIRST[todo[0]] > _COLD_S and n > 1:
-            _warm_in_children([cls.name for cls in todo[1:]], n)
-        _warm_here(todo[1:])
+        probe = next((cls for cls in todo if cls.name == _PROBE), todo[0])
+        _warm_here([probe])
+        rest = [cls.name for cls in todo if cls is not probe]
+        n = min(workers or os.cpu_count() or 1, 4, len(rest))
+        if _FIRST[probe] > _COLD_S and n > 1:
+            _warm_in_children(_tasks(rest), n)
+        _warm_here(todo)
     return {cls: _FIRST[cls] for cls in (classes or PLANNERS.values())}
+
+
+def _tasks(names: list[str]) -> list[tuple[str, ...]]:
+    """The children's tasks for these planner names: the :data:`_SLOW` groups first (those
+    present), then one task per other name, in order."""
+    left = list(names)
+    tasks = []
+    for group in _SLOW:
+        got = tuple(name for name in group if name in left)
+        if got:
+            tasks.append(got)
+            left = [name for name in left if name not in got]
+    return tasks + [(name,) for name in left]
 
 
 def _warm_here(classes: Iterable[type]) -> None:
@@ -94,21 +123,22 @@ def _warm_here(classes: Iterable[type]) -> None:
             _FIRST[cls] = time.perf_counter() - t0
 
 
-def _warm_in_children(names: list[str], workers: int) -> bool:
+def _warm_in_children(tasks: list[tuple[str, ...]], workers: int) -> bool:
     """Compile the named planners' kernels into numba's cache from ``workers`` child
-    processes, one class per task; whether they all finished. A failure here only costs
-    time: the caller then compiles what is missing itself."""
+    processes, one task (a tuple of names, compiled in one process) at a time, in order;
+    whether they all finished. A failure here only costs time: the caller then compiles
+    what is missing itself."""
     import concurrent.futures
     import multiprocessing
 
     try:
         with concurrent.futures.ProcessPoolExecutor(
                 workers, mp_context=multiprocessing.get_context("spawn")) as pool:
-            return all(pool.map(_warm_by_name, names))
+            return all(pool.map(_warm_by_name, tasks))
     except Exception:  # noqa: BLE001 - any failure falls back to compiling in-process
         return False
 
 
-def _warm_by_name(name: str) -> bool:
-    _warm_here([planner_class(name)])
+def _warm_by_name(names: tuple[str, ...]) -> bool:
+    _warm_here([planner_class(name) for name in names])
     return True
