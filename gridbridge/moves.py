@@ -234,10 +234,18 @@ def refresh_masks(masks, blocked, cells, drs, dcs, corner_cutting):
 
 @nb.njit(cache=True)
 def block_cells(changed, rows, cols):
-    """The flat cells of the 3x3 blocks around the flat cells ``changed``, each once."""
-    # Neighbouring blocks overlap; sorting the candidates finds the repeats in O(k log k),
-    # where a per-cell mark would cost a pass over the whole grid.
-    cand = np.empty(9 * changed.shape[0], np.int64)
+    """The flat cells of the 3x3 blocks around the flat cells ``changed``, each once, in the
+    order first met."""
+    # Neighbouring blocks overlap. An open-addressing set of the cells met so far (at most
+    # half full) finds the repeats in O(k): a per-cell mark would cost a pass over the whole
+    # grid, and numpy's unique a sort, whose first compilation took 2-3 s of every first
+    # navigation.
+    n = 9 * changed.shape[0]
+    cap = 16
+    while cap < 2 * n:
+        cap *= 2
+    seen = np.full(cap, -1, np.int64)
+    out = np.empty(n, np.int64)
     k = 0
     for i in range(changed.shape[0]):
         r0 = changed[i] // cols
@@ -247,9 +255,15 @@ def block_cells(changed, rows, cols):
                 r = r0 + dr
                 c = c0 + dc
                 if 0 <= r < rows and 0 <= c < cols:
-                    cand[k] = r * cols + c
-                    k += 1
-    return np.unique(cand[:k])
+                    x = r * cols + c
+                    h = (x * 2654435761) & (cap - 1)
+                    while seen[h] != -1 and seen[h] != x:
+                        h = (h + 1) & (cap - 1)
+                    if seen[h] == -1:
+                        seen[h] = x
+                        out[k] = x
+                        k += 1
+    return out[:k]
 
 
 class MoveTable:

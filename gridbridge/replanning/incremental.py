@@ -302,39 +302,43 @@ def compute_shortest_path(st, heap, size, source, target, km):
         key[u, 0] = np.nan
         bits = masks[u]
         cu = cost[u]
-        if g[u] > rhs[u]:
-            # Overconsistent: settle u and relax its neighbours.
-            g[u] = rhs[u]
-            gu = g[u]
-            for k in range(nsteps):
+        # Overconsistent: settle u and relax its neighbours. Underconsistent: raise u to inf;
+        # every cell whose rhs came through u recomputes, and so does u's queue entry (its
+        # own rhs does not depend on g(u), so it stays). Both cases share one pass, u itself
+        # taking the last turn, so that UpdateVertex (inlined, with the heap's push) is
+        # compiled at one place: three copies made this function's first compilation the
+        # longest part of a first D* Lite navigation.
+        over = g[u] > rhs[u]
+        g_old = g[u]
+        g[u] = rhs[u] if over else _INF
+        gu = g[u]
+        for k in range(nsteps + 1):
+            if k < nsteps:
                 if not (bits >> k) & 1:
                     continue
                 v = u + drs[k] * cols + dcs[k]
-                val = steps[k] * (cu + cost[v]) * 0.5 + gu
-                # Only a real improvement counts: lowering rhs by rounding noise would reopen
-                # a settled cell and, through it, every cell settled from it.
-                if v != source and _below(val, rhs[v]):
+                if v == source:
+                    continue
+                if over:
+                    val = steps[k] * (cu + cost[v]) * 0.5 + gu
+                    # Only a real improvement counts: lowering rhs by rounding noise would
+                    # reopen a settled cell and, through it, every cell settled from it.
+                    if not _below(val, rhs[v]):
+                        continue
                     rhs[v] = val
-                    heap, size, p = _update_vertex(v, r + drs[k], c + dcs[k], g, rhs, key,
-                                                   heap, size, tr, tc, km, hmode)
-                    updated += 1
-                    pushed += p
-        else:
-            # Underconsistent: raise u to inf; every cell whose rhs came through u recomputes
-            # (u's own rhs does not depend on g(u), so it stays).
-            g_old = g[u]
-            g[u] = _INF
-            for k in range(nsteps):
-                if not (bits >> k) & 1:
-                    continue
-                v = u + drs[k] * cols + dcs[k]
-                if v != source and rhs[v] == steps[k] * (cu + cost[v]) * 0.5 + g_old:
+                else:
+                    if rhs[v] != steps[k] * (cu + cost[v]) * 0.5 + g_old:
+                        continue
                     rhs[v] = _best_rhs(v, g, cost, masks, cols, drs, dcs, steps)
-                    heap, size, p = _update_vertex(v, r + drs[k], c + dcs[k], g, rhs, key,
-                                                   heap, size, tr, tc, km, hmode)
-                    updated += 1
-                    pushed += p
-            heap, size, p = _update_vertex(u, r, c, g, rhs, key, heap, size, tr, tc, km, hmode)
+                vr = r + drs[k]
+                vc = c + dcs[k]
+                updated += 1
+            elif over:
+                break
+            else:
+                v, vr, vc = u, r, c
+            heap, size, p = _update_vertex(v, vr, vc, g, rhs, key, heap, size, tr, tc, km,
+                                           hmode)
             pushed += p
     return heap, size, expanded, updated, pushed
 

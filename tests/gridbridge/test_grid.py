@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from gridbridge import MovementRule, OccupancyGrid
-from gridbridge.moves import step_allowed
+from gridbridge.moves import block_cells, step_allowed
 from polyplan import InvalidMapError, InvalidOptionError, InvalidQueryError
 
 
@@ -358,3 +358,16 @@ def test_repr_mentions_shape_and_fraction():
     text = repr(OccupancyGrid(np.array([[0, 1]], bool), resolution=0.5))
     assert "shape=(1, 2)" in text and "50.0%" in text
 
+
+
+def test_block_cells_lists_each_cell_of_the_blocks_once():
+    rng = np.random.default_rng(5)
+    for rows, cols, k in ((1, 1, 1), (3, 7, 4), (20, 30, 50), (64, 64, 600)):
+        changed = rng.integers(0, rows * cols, size=k)
+        got = block_cells(changed, rows, cols)
+        want = {(r + dr) * cols + c + dc for r, c in (divmod(int(u), cols) for u in changed)
+                for dr in (-1, 0, 1) for dc in (-1, 0, 1)
+                if 0 <= r + dr < rows and 0 <= c + dc < cols}
+        assert len(got) == len(set(got.tolist())) == len(want)
+        assert set(got.tolist()) == want
+    assert len(block_cells(np.empty(0, np.int64), 5, 5)) == 0
