@@ -14,7 +14,7 @@ import math
 import time
 import tracemalloc
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -69,6 +69,20 @@ def load_map(spec: MapSpec) -> Any:
         return read_world(spec.value, resolution=spec.resolution)
     return datasets.load(spec.value)
 
+
+
+_NO_VISITED = np.empty((0, 2), np.int64)
+
+
+def _kept(got: tuple) -> tuple:
+    """An answer as kept until the checks after the timed loop: without a grid result's
+    expanded cells, which the checks do not read and which take up to megabytes per query
+    (hundreds of queries of a 512 x 512 map would otherwise stay in memory at once)."""
+    status, res, *rest = got
+    visited = getattr(res, "visited", None)
+    if visited is not None and len(visited):
+        res = replace(res, visited=_NO_VISITED)
+    return (status, res, *rest)
 
 @dataclass
 class Prepared:
@@ -456,7 +470,7 @@ def run_task(prepared: Prepared, spec: PlannerSpec, *, repetitions: int = 1,
                 continue
             query_s = time.perf_counter() - t0
             timeouts = timeouts + 1 if query_s > time_limit else 0
-            answers.append((k, rep, (got, query_s)))
+            answers.append((k, rep, (_kept(got), query_s)))
         if tick is not None:
             tick(repetitions)
     for k, rep, done in answers:
