@@ -76,11 +76,6 @@ def next_epoch(stamp, epoch):
     return e
 
 
-#: The code a compiled search returns when its open list (or stack) ran out of room: the
-#: caller grows the scratch (:meth:`SearchScratch.grow`) and runs the query again. Never a
-#: query's status (:class:`~polyplan.Status` has codes 0-2 only).
-
-
 class SearchScratch:
     """The per-cell arrays and buffers of one compiled grid search, kept between queries.
 

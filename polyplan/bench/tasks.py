@@ -70,7 +70,6 @@ def load_map(spec: MapSpec) -> Any:
     return datasets.load(spec.value)
 
 
-
 _NO_VISITED = np.empty((0, 2), np.int64)
 
 
@@ -83,6 +82,7 @@ def _kept(got: tuple) -> tuple:
     if visited is not None and len(visited):
         res = replace(res, visited=_NO_VISITED)
     return (status, res, *rest)
+
 
 @dataclass
 class Prepared:

@@ -27,7 +27,7 @@ from typing import NamedTuple
 import numba as nb
 import numpy as np
 
-__all__ = ["SegmentArrays", "build_edge_grid", "edge_blocks", "first_blocking_edge",
+__all__ = ["SegmentArrays", "build_edge_grid", "clamped_cell", "edge_blocks", "first_blocking_edge",
            "segment_blocked", "segments_free"]
 
 
@@ -121,6 +121,14 @@ def edge_blocks(ax, ay, bx, by, L, cx, cy, dx, dy, px, py, tol):
     return False
 
 
+@nb.njit(cache=True, inline="always")
+def clamped_cell(v, origin, size, n):
+    """The index along one axis of the edge grid's cell that coordinate ``v`` falls in (cells
+    of ``size`` from ``origin``, ``n`` of them), clamped to the grid: the one rule by which
+    edges are bucketed and every kernel that walks the grid finds its cells."""
+    return min(max(int(math.floor((v - origin) / size)), 0), n - 1)
+
+
 @nb.njit(cache=True)
 def build_edge_grid(ex0, ey0, ex1, ey1, x0, y0, cw, ch, nx, ny, tol):
     """Bucket edges ``(ex0, ey0) -> (ex1, ey1)`` (each grown by ``tol``) into the cells of
@@ -133,11 +141,10 @@ def build_edge_grid(ex0, ey0, ex1, ey1, x0, y0, cw, ch, nx, ny, tol):
     hi_y = np.empty(m, np.int64)
     counts = np.zeros(nx * ny + 1, np.int64)
     for e in range(m):
-        a = min(int(math.floor((min(ex0[e], ex1[e]) - tol - x0) / cw)), nx - 1)
-        b = min(int(math.floor((max(ex0[e], ex1[e]) + tol - x0) / cw)), nx - 1)
-        c = min(int(math.floor((min(ey0[e], ey1[e]) - tol - y0) / ch)), ny - 1)
-        d = min(int(math.floor((max(ey0[e], ey1[e]) + tol - y0) / ch)), ny - 1)
-        lo_x[e], hi_x[e], lo_y[e], hi_y[e] = max(a, 0), max(b, 0), max(c, 0), max(d, 0)
+        lo_x[e] = clamped_cell(min(ex0[e], ex1[e]) - tol, x0, cw, nx)
+        hi_x[e] = clamped_cell(max(ex0[e], ex1[e]) + tol, x0, cw, nx)
+        lo_y[e] = clamped_cell(min(ey0[e], ey1[e]) - tol, y0, ch, ny)
+        hi_y[e] = clamped_cell(max(ey0[e], ey1[e]) + tol, y0, ch, ny)
         for iy in range(lo_y[e], hi_y[e] + 1):
             for ix in range(lo_x[e], hi_x[e] + 1):
                 counts[iy * nx + ix + 1] += 1

@@ -42,6 +42,7 @@ import numpy as np
 from polyplan.kernels.arrays import grown
 from polyplan.kernels.geometry import tangent_at
 from polyplan.kernels.heap import heap_grow, heap_new, heap_pop, heap_push
+from polyplan.kernels.segments import clamped_cell
 
 __all__ = ["MARGIN_TOLERANCES", "Corners", "ScanCells", "ScanScratch", "View", "grown_scan",
            "new_scan", "scan", "scan_cells"]
@@ -133,15 +134,22 @@ def _ang(dx, dy):
 
 
 @nb.njit(cache=True, inline="always")
-def _inside(lo, hi, k, a, b):
-    """Whether ``[a, b]`` lies strictly inside one interval of the set."""
+def _lower_bound(arr, k, a):
+    """The first index ``i < k`` with ``arr[i] >= a`` (``k`` if none) in sorted ``arr``."""
     i, j = 0, k
     while i < j:
         mid = (i + j) >> 1
-        if lo[mid] < a:
+        if arr[mid] < a:
             i = mid + 1
         else:
             j = mid
+    return i
+
+
+@nb.njit(cache=True, inline="always")
+def _inside(lo, hi, k, a, b):
+    """Whether ``[a, b]`` lies strictly inside one interval of the set."""
+    i = _lower_bound(lo, k, a)
     return i > 0 and hi[i - 1] > b
 
 
@@ -172,14 +180,7 @@ def _add_interval(lo, hi, k, a, b):
     tests stay strict (a direction on an interval's end counts as lit), which errs towards
     light.
     """
-    i, j = 0, k
-    while i < j:
-        mid = (i + j) >> 1
-        if hi[mid] < a:
-            i = mid + 1
-        else:
-            j = mid
-    first = i
+    first = _lower_bound(hi, k, a)
     last = first
     while last < k and lo[last] <= b:
         a = min(a, lo[last])
@@ -274,8 +275,8 @@ def scan_cells(V, corners, seg):
     ptr = np.zeros(nx * ny + 1, np.int64)
     for i in range(m):
         c = corners[i]
-        ix = min(max(int(math.floor((V[c, 0] - x0) / cw)), 0), nx - 1)
-        iy = min(max(int(math.floor((V[c, 1] - y0) / ch)), 0), ny - 1)
+        ix = clamped_cell(V[c, 0], x0, cw, nx)
+        iy = clamped_cell(V[c, 1], y0, ch, ny)
         cell[i] = iy * nx + ix
         ptr[cell[i] + 1] += 1
     for k in range(nx * ny):

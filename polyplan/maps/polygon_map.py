@@ -31,6 +31,7 @@ from polyplan.core.validation import check_int, check_number, check_points, chec
 from polyplan.errors import InvalidMapError, InvalidOptionError, InvalidQueryError
 from polyplan.io.geojson import read_geojson, write_geojson
 from polyplan.io.wkt import read_wkt
+from polyplan.kernels.segments import clamped_cell
 from polyplan.kernels.visibility import RingArrays
 from polyplan.maps.segment_index import SegmentIndex
 
@@ -1020,8 +1021,8 @@ def _close_pairs(seg, prev, nxt):
         px, py = E[v, 0], E[v, 1]
         # Edges are bucketed with their boxes grown by the width: the vertex's own cell
         # holds every edge closer than that.
-        ix = min(max(int(math.floor((px - x0) / cw)), 0), nx - 1)
-        iy = min(max(int(math.floor((py - y0) / ch)), 0), ny - 1)
+        ix = clamped_cell(px, x0, cw, nx)
+        iy = clamped_cell(py, y0, ch, ny)
         k = iy * nx + ix
         for q in range(seg.start[k], seg.start[k + 1]):
             e = seg.items[q]

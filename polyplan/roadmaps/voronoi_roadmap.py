@@ -85,7 +85,7 @@ from scipy.spatial import QhullError, Voronoi, cKDTree
 from polyplan.core import BuildStats, Plan, Status, check_number
 from polyplan.errors import InvalidOptionError
 from polyplan.kernels.arrays import append
-from polyplan.kernels.segments import segment_blocked
+from polyplan.kernels.segments import clamped_cell, segment_blocked
 from polyplan.maps import PolygonMap
 from polyplan.planning import PolygonPlanner, register
 from polyplan.planning.roadmap import Overlay, RoadmapArrays, make_roadmap, search
@@ -429,10 +429,10 @@ def _near_edges(v, nxt, start, items, grid, reach):
     m = 0
     for i in range(n_v):
         ax, ay, bx, by = v[i, 0], v[i, 1], v[nxt[i], 0], v[nxt[i], 1]
-        c0 = min(max(int(math.floor((min(ax, bx) - reach - x0) / cw)), 0), gx - 1)
-        c1 = min(max(int(math.floor((max(ax, bx) + reach - x0) / cw)), 0), gx - 1)
-        r0 = min(max(int(math.floor((min(ay, by) - reach - y0) / ch)), 0), gy - 1)
-        r1 = min(max(int(math.floor((max(ay, by) + reach - y0) / ch)), 0), gy - 1)
+        c0 = clamped_cell(min(ax, bx) - reach, x0, cw, gx)
+        c1 = clamped_cell(max(ax, bx) + reach, x0, cw, gx)
+        r0 = clamped_cell(min(ay, by) - reach, y0, ch, gy)
+        r1 = clamped_cell(max(ay, by) + reach, y0, ch, gy)
         for cy in range(r0, r1 + 1):
             for cx in range(c0, c1 + 1):
                 c = cy * gx + cx
@@ -518,8 +518,8 @@ def _clearance_points(v, nxt, prv, start, items, grid, X):
     free = np.zeros(n, np.bool_)
     for k in range(n):
         px, py = X[k, 0], X[k, 1]
-        ix = min(max(int(math.floor((px - x0) / cw)), 0), gx - 1)
-        iy = min(max(int(math.floor((py - y0) / ch)), 0), gy - 1)
+        ix = clamped_cell(px, x0, cw, gx)
+        iy = clamped_cell(py, y0, ch, gy)
         best, be, bt = np.inf, -1, 0.0
         ring = 0
         while True:
@@ -591,10 +591,10 @@ def _clearance_segments(v, nxt, start, items, grid, A, B, bound):
     for k in range(A.shape[0]):
         ax, ay, bx, by = A[k, 0], A[k, 1], B[k, 0], B[k, 1]
         best = bound[k]
-        c0 = min(max(int(math.floor((min(ax, bx) - best - x0) / cw)), 0), gx - 1)
-        c1 = min(max(int(math.floor((max(ax, bx) + best - x0) / cw)), 0), gx - 1)
-        r0 = min(max(int(math.floor((min(ay, by) - best - y0) / ch)), 0), gy - 1)
-        r1 = min(max(int(math.floor((max(ay, by) + best - y0) / ch)), 0), gy - 1)
+        c0 = clamped_cell(min(ax, bx) - best, x0, cw, gx)
+        c1 = clamped_cell(max(ax, bx) + best, x0, cw, gx)
+        r0 = clamped_cell(min(ay, by) - best, y0, ch, gy)
+        r1 = clamped_cell(max(ay, by) + best, y0, ch, gy)
         for cy in range(r0, r1 + 1):
             for cx in range(c0, c1 + 1):
                 c = cy * gx + cx
