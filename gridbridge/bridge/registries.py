@@ -58,11 +58,11 @@ _COLD_S = 1.0
 _PROBE = "astar"
 
 #: Classes whose kernels compile longest, measured on a cold cache (seconds on one core:
-#: the visibility graph 44 and Minimal Construct 23, which share the shadow scan, so one
-#: child compiles both; HPA* 34, Polyanya 24, the Voronoi roadmap 16, experience graphs 15).
+#: the visibility graph 19 and Minimal Construct 18, which share the shadow scan, so one
+#: child compiles both; HPA* 29, Polyanya 14, experience graphs 14, the Voronoi roadmap 11).
 #: The children take them first, so that no long compile starts last.
 _SLOW = (("visibility_graph", "minimal_construct"), ("hpa_star",), ("polyanya",),
-         ("voronoi_roadmap",), ("egraph",))
+         ("egraph",), ("voronoi_roadmap",))
 
 
 def warm_up(classes: Iterable[type] = (), *, workers: int | None = None

@@ -134,6 +134,7 @@ from gridbridge.planners.best_first import best_first as grid_best_first
 from polyplan.core import BUDGET_CODE, NO_PATH_CODE, SOLVED_CODE, Status, check_flag, check_int
 from polyplan.core.result import BuildStats
 from polyplan.kernels.arrays import grown as _grown
+from polyplan.kernels.arrays import put
 from polyplan.kernels.csr import csr_from_edges
 from polyplan.kernels.heap import heap_new, heap_pop, heap_push, heap_room
 from polyplan.kernels.paths import trace_parents
@@ -367,7 +368,7 @@ def _cluster_nodes(shape, size, clusters, links, lptr):
                         m += 1
         # A cell may end several entrances (a run's end at a cluster corner): one node.
         uniq = np.unique(out[lo:m])
-        out[lo:lo + uniq.shape[0]] = uniq
+        put(out, lo, uniq)
         m = lo + uniq.shape[0]
         ptr[i + 1] = m
     return out[:m].copy(), ptr
@@ -392,7 +393,7 @@ def _cluster_masks(blocked, size, clusters, table, start, drs, dcs, corner_cutti
     for k in clusters:
         r0, c0, h, w = _box(k, size, n_c, rows, cols)
         sub = np.ascontiguousarray(blocked[r0:r0 + h, c0:c0 + w])
-        table[start[k]:start[k + 1]] = move_masks(sub, drs, dcs, corner_cutting)
+        put(table, start[k], move_masks(sub, drs, dcs, corner_cutting))
 
 
 @nb.njit(cache=True, inline="always")
@@ -414,7 +415,7 @@ def _room_for(paths, used, more):
     """``paths``, or a copy with twice the room needed, so that ``more`` items fit after the
     first ``used``."""
     if used + more > paths.shape[0]:
-        return _grown(paths, 2 * (used + more))
+        return _grown(paths, 2 * (used + more), used)
     return paths
 
 
@@ -480,7 +481,7 @@ def _cluster_distances(shape, size, table, start, clusters, nodes, nptr, drs, dc
                 if d < np.inf:
                     loc = trace_parents(parent, lb)
                     paths = _room_for(paths, used, loc.shape[0])
-                    paths[used:used + loc.shape[0]] = loc
+                    put(paths, used, loc)
                     used += loc.shape[0]
                 p += 1
                 paths[head + p] = used - head - n_pairs - 1
@@ -784,7 +785,7 @@ def _refine(shape, size, table, start, ids, waypoints, nptr, paths, pptr, drs, d
                 lr = loc[j] // width
                 piece[j - 1] = (r0 + lr) * cols + c0 + loc[j] - lr * width
         out = _room_for(out, used, piece.shape[0])
-        out[used:used + piece.shape[0]] = piece
+        put(out, used, piece)
         used += piece.shape[0]
     return out[:used].copy(), work
 
@@ -857,7 +858,7 @@ def _smooth(blocked, path, connectivity, corner_cutting):
         else:
             shortcuts += 1
         out = _room_for(out, n, cells.shape[0])
-        out[n:n + cells.shape[0] - 1] = cells[1:]
+        put(out, n, cells[1:])
         n += cells.shape[0] - 1
         # A shortest grid path is never dearer than the stretch of path it replaces.
         for q in range(1, cells.shape[0]):
@@ -1082,7 +1083,7 @@ def _descend(ids, node_cells, nptr, paths, pptr, cols, side, n_c, lower_cells, l
         else:
             extra = 0
         out = _room_for(out, used, piece.shape[0] + extra)
-        out[used:used + piece.shape[0]] = piece
+        put(out, used, piece)
         used += piece.shape[0]
         if extra:
             out[used] = n_low + 1

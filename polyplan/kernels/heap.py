@@ -38,6 +38,8 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from polyplan.kernels.arrays import grown
+
 __all__ = ["heap_new", "heap_grow", "heap_room", "heap_push", "heap_pop", "heap_top", "first"]
 
 
@@ -50,15 +52,7 @@ def heap_new(capacity):
 @nb.njit(cache=True)
 def heap_grow(heap):
     """A copy of the heap with twice the room."""
-    n = heap.shape[0]
-    out = np.empty((2 * n, 3), np.float64)
-    # Element by element: a slice assignment would compile numba's shape-mismatch error
-    # (its string formatting), 5 s of a first run's compile for a copy that cannot fail.
-    for i in range(n):
-        out[i, 0] = heap[i, 0]
-        out[i, 1] = heap[i, 1]
-        out[i, 2] = heap[i, 2]
-    return out
+    return grown(heap, 2 * heap.shape[0], heap.shape[0])
 
 
 @nb.njit(cache=True, inline="always")

@@ -169,7 +169,7 @@ def _in_arc(t, a, b):
     return t > a or t < b
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True)
 def _add_interval(lo, hi, k, a, b):
     """Add the interval ``[a, b]`` to the set, merging what it overlaps or touches; returns
     the new size (the arrays need a free slot).
@@ -201,7 +201,7 @@ def _add_interval(lo, hi, k, a, b):
     return k - gone
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True)
 def _add_arc(lo, hi, k, a, b):
     """Add the counter-clockwise arc from ``a`` to ``b`` (the arrays need two free slots);
     one across the seam at 0 is split, its halves reaching past the seam so that the strict
@@ -212,7 +212,7 @@ def _add_arc(lo, hi, k, a, b):
     return _add_interval(lo, hi, k, -1.0, b)
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True)
 def _cell_arc(ox, oy, xl, xh, yl, yh):
     """The directions from ``o`` (outside the rectangle) that meet it: the counter-clockwise
     arc from its clockwise-most corner to its counter-clockwise-most one."""
@@ -248,13 +248,16 @@ def new_scan():
 def grown_scan(sc):
     """The scratch with twice the room in each buffer (a scan that ran out of room is run
     again on it)."""
-    return ScanScratch(heap_grow(sc.events), grown(sc.pa, 2 * sc.pa.shape[0]),
-                       grown(sc.pb, 2 * sc.pb.shape[0]), grown(sc.lo, 2 * sc.lo.shape[0]),
-                       grown(sc.hi, 2 * sc.hi.shape[0]), grown(sc.out, 2 * sc.out.shape[0]),
-                       sc.count)
+    return ScanScratch(heap_grow(sc.events), _doubled(sc.pa), _doubled(sc.pb),
+                       _doubled(sc.lo), _doubled(sc.hi), _doubled(sc.out), sc.count)
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True)
+def _doubled(a):
+    return grown(a, 2 * a.shape[0], a.shape[0])
+
+
+@nb.njit(cache=True)
 def _gap2(ox, oy, xl, xh, yl, yh):
     """Squared distance from ``o`` to the rectangle (0 inside)."""
     dx = max(xl - ox, ox - xh, 0.0)
@@ -311,7 +314,7 @@ def scan_cells(V, corners, seg):
     return ScanCells(ptr, items, blocks, off, bw)
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True)
 def _end_on(E, e, ox, oy, margin):
     """Whether edge ``e`` casts no shadow from ``o``: shorter than two margins, or its line
     within the margin of ``o``."""

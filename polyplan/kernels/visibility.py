@@ -16,6 +16,7 @@ from typing import NamedTuple
 import numba as nb
 import numpy as np
 
+from polyplan.kernels.arrays import grown
 from polyplan.kernels.geometry import tangent_at
 from polyplan.kernels.segments import segment_blocked
 from polyplan.kernels.shadow_scan import (
@@ -108,9 +109,7 @@ def visible_pairs(nodes, rings, reduced, seg, is_corner, margin):
             r += 1
         row[:r].sort()
         if m + r > out.shape[0]:
-            grown_out = np.empty((max(2 * out.shape[0], m + r), 2), np.int64)
-            grown_out[:m] = out[:m]
-            out = grown_out
+            out = grown(out, max(2 * out.shape[0], m + r), m)
         for q in range(r):
             b = row[q]
             j = nodes[b]

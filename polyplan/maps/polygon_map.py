@@ -31,6 +31,7 @@ from polyplan.core.validation import check_int, check_number, check_points, chec
 from polyplan.errors import InvalidMapError, InvalidOptionError, InvalidQueryError
 from polyplan.io.geojson import read_geojson, write_geojson
 from polyplan.io.wkt import read_wkt
+from polyplan.kernels.arrays import grown
 from polyplan.kernels.segments import clamped_cell
 from polyplan.kernels.visibility import RingArrays
 from polyplan.maps.segment_index import SegmentIndex
@@ -1039,9 +1040,7 @@ def _close_pairs(seg, prev, nxt):
             if d >= width:
                 continue
             if m == out.shape[0]:
-                grown = np.empty((2 * m, 7))
-                grown[:m] = out[:m]
-                out = grown
+                out = grown(out, 2 * m, m)
             out[m, 0], out[m, 1], out[m, 2], out[m, 3], out[m, 4] = px, py, fx, fy, d
             out[m, 5], out[m, 6] = v, e
             m += 1

@@ -227,7 +227,7 @@ def _channel_walk(portal_cells, portal_ends, ids, first_cell, last_cell, n_cells
         else:
             kept += 1
             walk[kept] = cell
-            ends[kept - 1] = ends[j - 1]
+            ends[kept - 1, 0], ends[kept - 1, 1] = ends[j - 1, 0], ends[j - 1, 1]
             where[cell] = kept
     return walk[:kept + 1].copy(), ends[:kept].copy(), -1
 

@@ -28,6 +28,8 @@ from typing import NamedTuple
 import numba as nb
 import numpy as np
 
+from polyplan.kernels.arrays import grown
+
 __all__ = ["Locator", "build_locator", "locate_points", "locate_point"]
 
 # Relative error bound of a 2-D orientation determinant in doubles (Shewchuk's first
@@ -189,9 +191,7 @@ def _locate(x0, y0, inv_w, inv_h, nx, ny, ptr, bcells, vertices, flat, start, to
                         _near(vertices, flat, lo, hi, px, py, tol)
                     if ok:
                         if k == hits.shape[0]:
-                            grown = np.empty(2 * k, np.int64)
-                            grown[:k] = hits
-                            hits = grown
+                            hits = grown(hits, 2 * k, k)
                         hits[k] = c
                         k += 1
                 if k > first:

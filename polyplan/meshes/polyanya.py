@@ -61,6 +61,7 @@ from polyplan.core import (
     Status,
     check_flag,
 )
+from polyplan.kernels.arrays import grown
 from polyplan.kernels.heap import first as leaves_first
 from polyplan.kernels.heap import heap_new, heap_pop, heap_push, heap_top
 from polyplan.maps import PolygonMap
@@ -132,15 +133,9 @@ def _grow(st, need):
     cap = st.value.shape[0]
     while st.sizes[1] + need >= cap:
         cap *= 2
-    out = _new_search(cap, 0)
     h, n, r = st.sizes[0], st.sizes[1], st.sizes[2]
-    out.heap[:h] = st.heap[:h]
-    out.value[:n] = st.value[:n]
-    out.link[:n] = st.link[:n]
-    out.roots[:r] = st.roots[:r]
-    out.root_parent[:r] = st.root_parent[:r]
-    return _Search(out.heap, out.value, out.link, out.roots, out.root_parent, st.best,
-                   st.sizes)
+    return _Search(grown(st.heap, cap, h), grown(st.value, cap, n), grown(st.link, cap, n),
+                   grown(st.roots, cap, r), grown(st.root_parent, cap, r), st.best, st.sizes)
 
 
 @nb.njit(cache=True, error_model="numpy")
@@ -424,7 +419,8 @@ def _trace_rows(st, expanded):
             out[j, 2], out[j, 3], out[j, 4], out[j, 5] = out[j, 0], out[j, 1], out[j, 0], \
                 out[j, 1]
         else:
-            out[j, 2:6] = st.value[i, 1:5]
+            for q in range(4):
+                out[j, 2 + q] = st.value[i, 1 + q]
         out[j, 6] = c
     return out
 

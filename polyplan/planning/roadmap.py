@@ -168,8 +168,11 @@ class RoadmapArrays(NamedTuple):
 
     def with_weights(self, weights: np.ndarray) -> RoadmapArrays:
         """The same graph with other weights (one per CSR entry, ``inf`` hides an edge)."""
-        return RoadmapArrays(self.indptr, self.indices, np.asarray(weights, dtype=float),
-                             self.pos)
+        # A read-only view, like the other arrays: the compiled search then has one
+        # signature for every roadmap (a writable array would compile it again, 5 s).
+        w = np.asarray(weights, dtype=float).view()
+        w.setflags(write=False)
+        return RoadmapArrays(self.indptr, self.indices, w, self.pos)
 
 
 class Overlay:

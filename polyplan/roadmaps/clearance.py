@@ -74,6 +74,7 @@ import shapely
 from scipy.spatial import cKDTree
 
 from polyplan.core import BuildStats, Plan, Status, check_choice, check_number
+from polyplan.kernels.arrays import grown
 from polyplan.kernels.segments import segment_blocked
 from polyplan.maps import PolygonMap
 from polyplan.planning import PolygonPlanner, register
@@ -286,11 +287,11 @@ def _tangent_candidates(C, a0, ext, axis, cos_h, sin_h, c, tol, seg):
                     continue
                 if m == cap:
                     cap *= 2
-                    kind = _grown(kind, cap)
-                    ci = _grown(ci, cap)
-                    cj = _grown(cj, cap)
-                    pa = _grown(pa, cap)
-                    pb = _grown(pb, cap)
+                    kind = grown(kind, cap, m)
+                    ci = grown(ci, cap, m)
+                    cj = grown(cj, cap, m)
+                    pa = grown(pa, cap, m)
+                    pb = grown(pb, cap, m)
                 kind[m] = q
                 ci[m] = i
                 cj[m] = j
@@ -300,13 +301,6 @@ def _tangent_candidates(C, a0, ext, axis, cos_h, sin_h, c, tol, seg):
                 pb[m, 1] = cand[q, 3]
                 m += 1
     return kind[:m], ci[:m], cj[:m], pa[:m], pb[:m], tested
-
-
-@nb.njit(cache=True)
-def _grown(a, cap):
-    out = np.empty((cap,) + a.shape[1:], a.dtype)
-    out[:a.shape[0]] = a
-    return out
 
 
 @dataclass(frozen=True)

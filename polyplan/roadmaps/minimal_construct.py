@@ -185,8 +185,8 @@ def _room(G, half_edges, edges):
     ce = max(2 * G.state.shape[0], ne + edges)
     return _Graph(G.x, G.y, G.vert, G.g, G.gc, G.parent, G.pedge, G.pc, G.done, G.pend,
                   G.head, G.vnode,
-                  _grown(G.hto, ch), _grown(G.hnext, ch), _grown(G.hedge, ch),
-                  _grown(G.state, ce), G.count)
+                  _grown(G.hto, ch, nh), _grown(G.hnext, ch, nh), _grown(G.hedge, ch, nh),
+                  _grown(G.state, ce, ne), G.count)
 
 
 @nb.njit(cache=True, inline="always")
