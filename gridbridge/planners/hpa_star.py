@@ -153,6 +153,11 @@ SPACING = 8
 GROUP = 5
 
 _NO_CELLS = np.empty((0, 2), np.int64)
+#: -1 ("no target", "no budget") and the zero heuristic as numpy integers: numba specialises
+#: a called kernel on each pattern of literal Python constants among its arguments, so a
+#: literal here would compile the grid search once more (4 s) for the same types.
+_NONE = np.int64(-1)
+_H_ZERO = np.int64(H_ZERO)
 _NO_IDS = np.empty(0, np.int64)
 _NO_W = np.empty(0, np.float64)
 
@@ -470,8 +475,8 @@ def _cluster_distances(shape, size, table, start, clusters, nodes, nptr, drs, dc
         p = 0
         for a in range(m - 1):
             src = _local(nodes[lo + a], cols, r0, c0, width)
-            _, g, parent, _, expanded, _ = grid_best_first(masks, width, src, -1, offsets, drs,
-                                                           dcs, costs, H_ZERO, -1)
+            _, g, parent, _, expanded, _ = grid_best_first(masks, width, src, _NONE, offsets,
+                                                           drs, dcs, costs, _H_ZERO, _NONE)
             work += expanded
             for b in range(a + 1, m):
                 lb = _local(nodes[lo + b], cols, r0, c0, width)
@@ -569,8 +574,8 @@ def _attach(shape, size, table, start, cell, other, nodes, drs, dcs, costs, max_
     k = _cluster_of(cell, cols, size, n_c)
     r0, c0, _, width = _box(k, size, n_c, rows, cols)
     code, g, _, _, expanded, _ = grid_best_first(
-        table[start[k]:start[k + 1]], width, _local(cell, cols, r0, c0, width), -1,
-        drs * width + dcs, drs, dcs, costs, H_ZERO, max_exp)
+        table[start[k]:start[k + 1]], width, _local(cell, cols, r0, c0, width), _NONE,
+        drs * width + dcs, drs, dcs, costs, _H_ZERO, max_exp)
     out = np.full(nodes.shape[0], np.inf)
     d_other = np.inf
     if code != SOLVED_CODE:
@@ -777,7 +782,7 @@ def _refine(shape, size, table, start, ids, waypoints, nptr, paths, pptr, drs, d
                 _, _, parent, _, expanded, _ = grid_best_first(
                     table[start[k]:start[k + 1]], width, _local(a, cols, r0, c0, width),
                     _local(b, cols, r0, c0, width), drs * width + dcs, drs, dcs, costs, hmode,
-                    -1)
+                    _NONE)
                 work += expanded
                 loc = trace_parents(parent, _local(b, cols, r0, c0, width)).astype(np.int32)
             piece = np.empty(loc.shape[0] - 1, np.int64)
@@ -972,7 +977,7 @@ def _level_distances(indptr, indices, weights, owner, lower_cells, clusters, ids
         p = 0
         for a in range(m - 1):
             _, touched, expanded = _restricted(indptr, indices, weights, owner, clusters[i],
-                                               ids[lo + a:lo + a + 1], one, g, parent, -1)
+                                               ids[lo + a:lo + a + 1], one, g, parent, _NONE)
             work += expanded
             for b in range(a + 1, m):
                 d = g[ids[lo + b]]
