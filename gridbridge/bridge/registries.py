@@ -58,8 +58,9 @@ _COLD_S = 1.0
 _PROBE = "astar"
 
 #: Classes whose kernels compile longest, measured on a cold cache (seconds on one core:
-#: the visibility graph 19 and Minimal Construct 18, which share the shadow scan, so one
-#: child compiles both; HPA* 29, Polyanya 14, experience graphs 14, the Voronoi roadmap 11).
+#: the visibility graph 18 and Minimal Construct 18, which share the shadow scan, so one
+#: child compiles both; HPA* 21, Polyanya 13, experience graphs 12, the Voronoi roadmap 11;
+#: ``python benchmarks/first_run.py --serial``).
 #: The children take them first, so that no long compile starts last.
 _SLOW = (("visibility_graph", "minimal_construct"), ("hpa_star",), ("polyanya",),
          ("egraph",), ("voronoi_roadmap",))
