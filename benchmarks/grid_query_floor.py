@@ -21,9 +21,10 @@ import argparse
 import statistics
 import sys
 import time
+from pathlib import Path
 
 import gridbridge
-from polyplan.bench.suite import benchmark_data
+from polyplan.bench.suite import require_benchmark_data
 
 MAP = "street/Berlin_1_256.map"
 
@@ -44,10 +45,7 @@ def main() -> int:
     ap.add_argument("--every", type=int, default=20, help="answer every n-th scenario")
     ap.add_argument("--rounds", type=int, default=5, help="timed runs of each query")
     args = ap.parse_args()
-    data = benchmark_data()
-    if data is None:
-        print("../shared/benchmarks not found (set POLYPLAN_BENCHMARKS)", file=sys.stderr)
-        return 2
+    data = require_benchmark_data(Path(__file__).resolve().parent)
     path = data / "movingai" / MAP
     grid = gridbridge.read_movingai(path)
     scens = gridbridge.read_scenarios(f"{path}.scen")[::args.every]

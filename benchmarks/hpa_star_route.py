@@ -24,11 +24,12 @@ import argparse
 import statistics
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
 import gridbridge
-from polyplan.bench.suite import benchmark_data
+from polyplan.bench.suite import require_benchmark_data
 
 
 def timed(planner, a, b):
@@ -70,10 +71,7 @@ def main() -> int:
     ap.add_argument("--sample", type=int, default=25, help="long scenarios answered")
     ap.add_argument("--cluster-size", type=int, default=10)
     args = ap.parse_args()
-    data = benchmark_data()
-    if data is None:
-        print("../shared/benchmarks not found (set POLYPLAN_BENCHMARKS)", file=sys.stderr)
-        return 2
+    data = require_benchmark_data(Path(__file__).resolve().parent)
     path = data / "movingai" / args.map
     grid = gridbridge.read_movingai(path)
     scens = gridbridge.read_scenarios(f"{path}.scen")

@@ -19,11 +19,12 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from pathlib import Path
 
 import gridbridge
 import polyplan
 from gridbridge.bridge.worlds import polygon_map_of, read_world
-from polyplan.bench.suite import benchmark_data
+from polyplan.bench.suite import require_benchmark_data
 
 MAPS = ("maze/maze512-1-0.map", "random/random512-10-0.map", "room/8room_000.map",
         "bg512/AR0011SR.map")
@@ -33,10 +34,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--count", type=int, default=40, help="longest scenarios per map")
     args = ap.parse_args()
-    data = benchmark_data()
-    if data is None:
-        print("../shared/benchmarks not found (set POLYPLAN_BENCHMARKS)", file=sys.stderr)
-        return 2
+    data = require_benchmark_data(Path(__file__).resolve().parent)
     for name in MAPS:
         path = data / "movingai" / name
         pmap, _ = polygon_map_of(read_world(path))

@@ -37,7 +37,7 @@ import numpy as np
 
 import polyplan
 from polyplan import VisibilityGraph
-from polyplan.bench.suite import benchmark_data
+from polyplan.bench.suite import require_benchmark_data
 
 MAPS = {
     "aurora": "meshes/polyanya_v2/aurora.mesh",
@@ -122,10 +122,7 @@ def main() -> None:
     ap.add_argument("--maps", nargs="+", default=list(MAPS), choices=list(MAPS))
     ap.add_argument("--repeat", type=int, default=1)
     args = ap.parse_args()
-    data = benchmark_data(Path(__file__).resolve().parent)
-    if data is None:
-        raise SystemExit("benchmark data not found: set POLYPLAN_BENCHMARKS or run beside "
-                         "shared/benchmarks")
+    data = require_benchmark_data(Path(__file__).resolve().parent)
     impls = {"new": VisibilityGraph}
     if args.baseline:
         impls["old"] = load_baseline(args.baseline)

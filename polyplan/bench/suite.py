@@ -69,7 +69,8 @@ from typing import Any
 from polyplan.core import check_int, check_number, option_error
 from polyplan.errors import InvalidMapError, InvalidOptionError
 
-__all__ = ["Suite", "MapSpec", "PlannerSpec", "load_suite", "benchmark_data", "MIX_KINDS"]
+__all__ = ["Suite", "MapSpec", "PlannerSpec", "load_suite", "benchmark_data",
+           "require_benchmark_data", "MIX_KINDS"]
 
 #: The keys a grid planner or grid peer takes besides its constructor options.
 GRID_KEYS = ("resolution", "robot_radius")
@@ -102,6 +103,20 @@ def benchmark_data(near: Path | None = None) -> Path | None:
             if candidate.is_dir():
                 return candidate
     return None
+
+
+#: Why a suite or script cannot find the external benchmark data, and what to do.
+_NO_DATA = ("the benchmark data folder was not found (set POLYPLAN_BENCHMARKS or put "
+            "shared/benchmarks beside the checkout)")
+
+
+def require_benchmark_data(near: Path | None = None) -> Path:
+    """:func:`benchmark_data`, for a benchmark script that cannot run without it: exits
+    (``SystemExit`` with the message saying how to point to the data) when there is none."""
+    data = benchmark_data(near)
+    if data is None:
+        raise SystemExit(_NO_DATA)
+    return data
 
 
 @dataclass(frozen=True)
@@ -195,8 +210,7 @@ def _path(value: Any, where: str, base: Path | None) -> tuple[Path, str]:
     if placeholder:
         data = benchmark_data(base)
         if data is None:
-            missing = ("the benchmark data folder was not found (set POLYPLAN_BENCHMARKS or "
-                       "put shared/benchmarks beside the checkout)")
+            missing = _NO_DATA
             data = Path("shared") / "benchmarks"
         value = value.replace("{benchmarks}", str(data))
     path = Path(value)
