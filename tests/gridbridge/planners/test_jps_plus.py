@@ -30,7 +30,13 @@ from helpers.benchdata import (
     requires_benchmarks,
     tolerance,
 )
-from helpers.grids import CORRIDOR, DOUBLE_CORNER, WALL_WITH_GAP, grid_from
+from helpers.grids import (
+    CORRIDOR,
+    DOUBLE_CORNER,
+    WALL_WITH_GAP,
+    grid_from,
+    perfect_maze,
+)
 from helpers.oracles import grid_graph, oracle_field, step_allowed_oracle
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -222,42 +228,11 @@ def test_goal_bounding_on_crops_of_moving_ai_maps(name, corner):
                           free_pairs(grid, 150, seed=len(name)))
 
 
-def corridor_maze(seed: int, cells: int = 7, loops: float = 0.3) -> OccupancyGrid:
-    """A maze of 1-cell corridors (a random spanning tree of a ``cells`` x ``cells`` lattice,
-    carved with walls between) with a share ``loops`` of the other walls opened: corridor
-    turns are the intermediate nodes JPS+ expands at once, and the loops reach them again
-    at other costs."""
-    rng = np.random.default_rng(seed)
-    size = 2 * cells + 1
-    blocked = np.ones((size, size), bool)
-    seen = np.zeros((cells, cells), bool)
-    stack = [(0, 0)]
-    seen[0, 0] = True
-    blocked[1, 1] = False
-    while stack:
-        r, c = stack[-1]
-        nxt = [(r + dr, c + dc) for dr, dc in ((0, 1), (1, 0), (0, -1), (-1, 0))
-               if 0 <= r + dr < cells and 0 <= c + dc < cells and not seen[r + dr, c + dc]]
-        if not nxt:
-            stack.pop()
-            continue
-        nr, nc = nxt[rng.integers(len(nxt))]
-        seen[nr, nc] = True
-        blocked[2 * nr + 1, 2 * nc + 1] = False
-        blocked[r + nr + 1, c + nc + 1] = False
-        stack.append((nr, nc))
-    walls = [(r, c) for r in range(1, size - 1) for c in range(1, size - 1)
-             if blocked[r, c] and (r % 2) != (c % 2)]
-    for i in rng.choice(len(walls), size=int(loops * len(walls)), replace=False):
-        blocked[walls[i]] = False
-    return OccupancyGrid(blocked)
-
-
 @pytest.mark.parametrize("seed", range(6))
 def test_every_pair_in_corridor_mazes_with_loops(seed):
     # Turns and dead ends of corridors are expanded as soon as a jump reaches them, and stay
     # open: through a loop a turn is often reached again more cheaply, from its other side.
-    grid = corridor_maze(seed, loops=(0.0, 0.15, 0.4)[seed % 3])
+    grid = OccupancyGrid(perfect_maze(7, seed, loops=(0.0, 0.15, 0.4)[seed % 3]))
     check_every_pair(grid, [JPSPlus(grid), JPSPlus(grid, goal_bounding=True)], most=1500)
 
 

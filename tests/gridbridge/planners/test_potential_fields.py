@@ -16,7 +16,13 @@ import math
 import numpy as np
 import pytest
 from helpers.benchdata import BENCH, requires_benchmarks
-from helpers.grids import CORRIDOR, DOUBLE_CORNER, WALL_WITH_GAP, grid_from
+from helpers.grids import (
+    CORRIDOR,
+    DOUBLE_CORNER,
+    WALL_WITH_GAP,
+    grid_from,
+    perfect_maze,
+)
 from helpers.oracles import step_allowed_oracle
 
 import gridbridge
@@ -318,34 +324,9 @@ def test_neumann_field_is_harmonic_between_source_and_goal():
         planner.field(grid.cell_to_world(goal))
 
 
-def perfect_maze(cells: int, seed: int) -> np.ndarray:
-    """A perfect maze of ``cells`` x ``cells`` rooms one grid cell wide, walls one cell
-    thick (recursive backtracker), on a ``2 * cells + 2`` square grid."""
-    size = 2 * cells + 2
-    blocked = np.ones((size, size), bool)
-    rng = np.random.default_rng(seed)
-    seen = np.zeros((cells, cells), bool)
-    stack = [(0, 0)]
-    seen[0, 0] = True
-    blocked[1, 1] = False
-    while stack:
-        i, j = stack[-1]
-        nbrs = [(a, b) for a, b in ((i + 1, j), (i - 1, j), (i, j + 1), (i, j - 1))
-                if 0 <= a < cells and 0 <= b < cells and not seen[a, b]]
-        if not nbrs:
-            stack.pop()
-            continue
-        a, b = nbrs[int(rng.integers(len(nbrs)))]
-        seen[a, b] = True
-        blocked[2 * a + 1, 2 * b + 1] = False
-        blocked[i + a + 1, j + b + 1] = False  # the wall cell between the two rooms
-        stack.append((a, b))
-    return blocked
-
-
 @pytest.mark.parametrize("boundary", BOUNDARIES)
 def test_descent_crosses_a_512_maze_far_below_the_double_range(boundary):
-    grid = OccupancyGrid(perfect_maze(255, seed=4))
+    grid = OccupancyGrid(perfect_maze(255, seed=4, size=512))
     assert grid.shape == (512, 512)
     start, goal = (1.5, 1.5), (509.5, 509.5)
     ref = DistanceTransform(grid).query(start, goal)
