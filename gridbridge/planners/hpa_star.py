@@ -425,6 +425,17 @@ def _room_for(paths, used, more):
 
 
 @nb.njit(cache=True)
+def _open_block(paths, used, m):
+    """Start the path block of a cluster with ``m`` nodes at ``paths[used]``: room for its
+    header of ``m (m - 1) / 2 + 1`` pair offsets, the first one 0. Returns ``(paths, head,
+    n_pairs)``; the block's paths start at ``head + n_pairs + 1``."""
+    n_pairs = m * (m - 1) // 2
+    paths = _room_for(paths, used, n_pairs + 1)
+    paths[used] = 0
+    return paths, used, n_pairs
+
+
+@nb.njit(cache=True)
 def _distance_blocks(nptr):
     """The pointers and storage of per-cluster m x m distance blocks for the clusters whose
     nodes are ``nptr`` (CSR pointers): ``(dptr, dist)``, ``dist`` uninitialised."""
@@ -457,11 +468,8 @@ def _cluster_distances(shape, size, table, start, clusters, nodes, nptr, drs, dc
     for i in range(clusters.shape[0]):
         lo = nptr[i]
         m = nptr[i + 1] - lo
-        head = used
-        n_pairs = m * (m - 1) // 2
-        paths = _room_for(paths, used, n_pairs + 1)
-        used += n_pairs + 1
-        paths[head] = 0
+        paths, head, n_pairs = _open_block(paths, used, m)
+        used = head + n_pairs + 1
         if m == 0:
             pptr[i + 1] = used
             continue
@@ -499,6 +507,17 @@ def _pair_index(a, b, m):
     """Position of the pair ``a < b`` among the ``m (m - 1) / 2`` pairs of ``m`` nodes, in
     row-major order."""
     return a * m - a * (a + 1) // 2 + b - a - 1
+
+
+@nb.njit(cache=True, inline="always")
+def _stored_path(paths, head, m, la, lb):
+    """The stored path from node ``la`` to node ``lb`` (local numbers among the ``m`` nodes)
+    of the cluster whose path block starts at ``paths[head]`` (see
+    :func:`_cluster_distances`), a view, reversed when ``la > lb``."""
+    p = _pair_index(min(la, lb), max(la, lb), m)
+    data = head + m * (m - 1) // 2 + 1
+    stored = paths[data + paths[head + p]:data + paths[head + p + 1]]
+    return stored[::-1] if la > lb else stored
 
 
 @nb.njit(cache=True)
@@ -769,15 +788,8 @@ def _refine(shape, size, table, start, ids, waypoints, nptr, paths, pptr, drs, d
         else:
             r0, c0, _, width = _box(k, size, n_c, rows, cols)
             if ids[i] < n and ids[i + 1] < n:
-                m = nptr[k + 1] - nptr[k]
-                la = ids[i] - nptr[k]
-                lb = ids[i + 1] - nptr[k]
-                head = pptr[k]
-                p = _pair_index(min(la, lb), max(la, lb), m)
-                data = head + m * (m - 1) // 2 + 1
-                loc = paths[data + paths[head + p]:data + paths[head + p + 1]]
-                if la > lb:
-                    loc = loc[::-1]
+                loc = _stored_path(paths, pptr[k], nptr[k + 1] - nptr[k], ids[i] - nptr[k],
+                                   ids[i + 1] - nptr[k])
             else:
                 _, _, parent, _, expanded, _ = grid_best_first(
                     table[start[k]:start[k + 1]], width, _local(a, cols, r0, c0, width),
@@ -966,11 +978,8 @@ def _level_distances(indptr, indices, weights, owner, lower_cells, clusters, ids
     for i in range(clusters.shape[0]):
         lo = nptr[i]
         m = nptr[i + 1] - lo
-        head = used
-        n_pairs = m * (m - 1) // 2
-        paths = _room_for(paths, used, n_pairs + 1)
-        used += n_pairs + 1
-        paths[head] = 0
+        paths, head, n_pairs = _open_block(paths, used, m)
+        used = head + n_pairs + 1
         base = dptr[i]
         for a in range(m):
             dist[base + a * m + a] = 0.0
@@ -1069,15 +1078,8 @@ def _descend(ids, node_cells, nptr, paths, pptr, cols, side, n_c, lower_cells, l
                 cells = np.empty(1, np.int64)
                 cells[0] = cv
             else:
-                m = nptr[k + 1] - nptr[k]
-                la = u - nptr[k]
-                lb = v - nptr[k]
-                head = pptr[k]
-                p = _pair_index(min(la, lb), max(la, lb), m)
-                data = head + m * (m - 1) // 2 + 1
-                stored = paths[data + paths[head + p]:data + paths[head + p + 1]]
-                if la > lb:
-                    stored = stored[::-1]
+                stored = _stored_path(paths, pptr[k], nptr[k + 1] - nptr[k], u - nptr[k],
+                                      v - nptr[k])
                 cells = stored[1:].astype(np.int64)
             piece = np.empty(cells.shape[0], np.int64)
             for j in range(cells.shape[0]):
