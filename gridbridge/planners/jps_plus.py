@@ -15,7 +15,8 @@ one raster pass in which a cell's entry follows from its neighbour's, so the bui
 few operations per cell and direction. A query expands a node by reading its row of the
 table (16 bytes, copied next to the node's search state so that both come in one cache
 line) and the move table's bits of the node and of the cell behind it (for the
-forced neighbours), never scanning the grid.
+forced neighbours), never scanning the grid; the records of all its jump points are
+prefetched (:func:`polyplan.kernels.memory.prefetch`) before the first is read.
 
 The goal is not a jump point, so a query tests it at each jump (the *target in range*
 rule): a straight jump reaches the goal when it lies on the ray no farther than the jump
@@ -65,6 +66,7 @@ from polyplan.core import (
     option_error,
 )
 from polyplan.kernels.heap import heap_new, heap_pop, heap_push, heap_room
+from polyplan.kernels.memory import prefetch
 
 __all__ = ["JPSPlus", "DEFAULT_MAX_BOUNDING_CELLS"]
 
@@ -277,6 +279,13 @@ def jps_plus_search(masks, cols, offsets, drs, dcs, source, target, max_exp, box
         ru = u // cols
         cu = u - ru * cols
         dirs = successors(masks, offsets, drs, dcs, u, came)
+        # The successors' records lie in as many cache lines, each likely a miss: ask for
+        # all of them before reading the first, so that the misses overlap.
+        for k in range(8):
+            if _has(dirs, k):
+                d = np.int64(nodes[u].jump[k])
+                if d > 0:
+                    prefetch(nodes, u + d * offsets[k])
         for k in range(8):
             if not _has(dirs, k):
                 continue
