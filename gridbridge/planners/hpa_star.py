@@ -54,8 +54,14 @@ level l - 1, from its distances to the nodes below, gives its distances to the n
 level l (and the start-goal distance inside a shared cluster). Then:
 
 1. abstract A* on the top level from start to goal, with the rule's grid distance (octile,
-   or Manhattan under 4-connectivity) to the goal cell as the heuristic: consistent, since
-   every edge costs at least the grid distance of its ends.
+   or Manhattan under 4-connectivity) to the goal cell as the heuristic (consistent, since
+   every edge costs at least the grid distance of its ends), raised where the *landmark*
+   bound is larger: the graph distances from a few top-level nodes, computed by the build,
+   bound every node's distance to the goal from below by the triangle inequality (ALT,
+   Goldberg and Harrelson 2005; ``landmarks``, :meth:`HPAStar._landmarks`). The grid
+   distance alone is loose where the abstract path drags along entrances; with 8
+   landmarks the top level closed 1.7-7 times fewer nodes on the long scenarios of the
+   512 x 512 Moving AI maps, and the queries were 1.6-2.9 times faster.
    (:func:`polyplan.kernels.csr.best_first` would run the same search with the Euclidean
    distance, a weaker bound here: on the four 512 x 512 Moving AI maps it expanded up to
    1.6 times as many abstract nodes and took 1.8 to 2.3 times as long, overlay
@@ -151,6 +157,9 @@ SPACING = 8
 
 #: A cluster of level l + 1 is GROUP x GROUP clusters of level l.
 GROUP = 5
+
+#: Landmarks of the top level's search heuristic by default (see :meth:`HPAStar._landmarks`).
+LANDMARKS = 8
 
 _NO_CELLS = np.empty((0, 2), np.int64)
 #: -1 ("no target", "no budget") and the zero heuristic as numpy integers: numba specialises
@@ -608,13 +617,18 @@ def _attach(shape, size, table, start, cell, other, nodes, drs, dcs, costs, max_
 
 @nb.njit(cache=True)
 def _abstract_search(indptr, indices, weights, node_r, node_c, s_ids, s_w, t_ids, t_w,
-                     direct, tr, tc, hmode, max_exp):
+                     direct, tr, tc, hmode, landmarks, max_exp):
     """A* over the abstract graph (nodes at cells ``(node_r, node_c)``) with the start (id
     ``n``) and goal (id ``n + 1``, at cell ``(tr, tc)``) attached:
     the start's edges go to ``s_ids`` at ``s_w``, the goal's come from ``t_ids`` at ``t_w``,
-    and ``direct`` (inf: none) joins the two. The heuristic is the rule's grid distance to
-    the goal cell (octile or Manhattan), consistent because every edge costs at least the
-    grid distance of its ends.
+    and ``direct`` (inf: none) joins the two. The heuristic is the larger of the rule's
+    grid distance to the goal cell (octile or Manhattan, consistent because every edge
+    costs at least the grid distance of its ends) and the landmark bound: with
+    ``landmarks[v, i]`` the graph distance from landmark ``i`` to node ``v`` (inf where
+    unreached; shape (n, 0) for none) and ``d_i`` that of the goal (through ``t_ids``),
+    ``|d_i - landmarks[v, i]|`` (the triangle inequality; see :meth:`HPAStar._landmarks`).
+    With ``hmode`` :data:`~gridbridge.moves.H_ZERO` and no landmarks it is Dijkstra; with
+    no ``t_ids`` either it settles every node it reaches.
 
     Returns
     -------
@@ -629,6 +643,11 @@ def _abstract_search(indptr, indices, weights, node_r, node_c, s_ids, s_w, t_ids
     to_goal = np.full(n, np.inf)
     for i in range(t_ids.shape[0]):
         to_goal[t_ids[i]] = t_w[i]
+    n_lm = landmarks.shape[1]
+    lm_goal = np.full(n_lm, np.inf)
+    for i in range(t_ids.shape[0]):
+        for j in range(n_lm):
+            lm_goal[j] = min(lm_goal[j], landmarks[t_ids[i], j] + t_w[i])
     heap = heap_new(256)
     src = n
     g[src] = 0.0
@@ -675,6 +694,12 @@ def _abstract_search(indptr, indices, weights, node_r, node_c, s_ids, s_w, t_ids
                 h = 0.0
                 if v < n:
                     h = heuristic(node_r[v], node_c[v], tr, tc, hmode)
+                    for j in range(n_lm):
+                        # inf - inf is no bound: a landmark that reaches neither of the two
+                        # (less a rounding margin: the distances are sums of many steps)
+                        d = abs(lm_goal[j] - landmarks[v, j]) * (1.0 - 1e-11)
+                        if d > h and d < np.inf:
+                            h = d
                 heap = heap_room(heap, size)
                 size = heap_push(heap, size, gv + h, gv, v)
                 generated += 1
@@ -1154,12 +1179,19 @@ class HPAStar(GridPlanner):
         :data:`GROUP` clusters of level l (see the module docstring). The abstract
         distances, so the paths, are the same for every value; the search is not. On the
         maps above with clusters of 10 (and two transitions per long entrance), measured
-        side by side: one level 2.8-13x faster
+        side by side before the landmarks: one level 2.8-13x faster
         than A* in the median, two levels 5.6-20x (builds up to 1.1 s and 33 MB kept),
         three levels 3.5-27x (slower than two on random512-10-0, builds up to 2 s).
     smooth : bool, default True
         Shortcut the refined path by shortest grid paths between its cells (see the module
         docstring).
+    landmarks : int, default 8
+        Landmarks of the top level's ALT heuristic (0: the grid distance alone). The paths
+        are the same for every value (up to ties); the search closes 1.7-7 times fewer
+        abstract nodes with 8 on the long scenarios of the 512 x 512 Moving AI maps at
+        clusters of 10, and answers 1.6-2.9 times faster. Each landmark costs one
+        Dijkstra over the top level when it is built or edited (about 5 ms at clusters of
+        10 on 512 x 512, two levels) and one float per top-level node.
     connectivity : {4, 8}, default 8
     corner_cutting : bool, default False
         The movement rule (:class:`~gridbridge.moves.MovementRule`) of every step, of the
@@ -1173,6 +1205,7 @@ class HPAStar(GridPlanner):
     cluster_size : int
     levels : int
     smooth : bool
+    landmarks : int
 
     Notes
     -----
@@ -1192,7 +1225,8 @@ class HPAStar(GridPlanner):
     ``dropped_intra_edges``, ``cluster_searches``, ``cells_expanded``, ``path_cells`` (the
     stored in-cluster paths' cells), ``upper_levels`` (per level above the first: its
     ``clusters``, ``nodes``, ``intra_edges``, ``transitions``, ``dropped_intra_edges`` and
-    ``nodes_expanded``) and ``bytes`` (the arrays kept for queries, every level).
+    ``nodes_expanded``), ``landmarks`` (those of the top level's heuristic; at most its
+    number of nodes) and ``bytes`` (the arrays kept for queries, every level).
     ``last_update["upper_clusters"]`` lists, per level above the first, the clusters whose
     distances an edit recomputed.
 
@@ -1230,20 +1264,24 @@ class HPAStar(GridPlanner):
     symmetric: ClassVar[bool] = False
 
     def __init__(self, grid: OccupancyGrid, *, cluster_size: int = 10, levels: int = 2,
-                 smooth: bool = True, connectivity: int = 8,
+                 smooth: bool = True, landmarks: int = LANDMARKS, connectivity: int = 8,
                  corner_cutting: bool = False) -> None:
         self._size = check_int("cluster_size", cluster_size, minimum=2,
                                fix="give the side of a cluster in cells (default 10)")
         self._n_levels = check_int("levels", levels, minimum=1,
                                    fix="give the number of abstraction levels (default 2)")
         self._smooth = check_flag("smooth", smooth)
+        self._n_landmarks = check_int("landmarks", landmarks, minimum=0,
+                                      fix="give how many landmarks the abstract search "
+                                          "uses (default 8; 0 for none)")
         super().__init__(grid, connectivity=connectivity, corner_cutting=corner_cutting)
         self.build_stats = BuildStats(self.build_stats.time_s, len(self._node_cells),
                                       len(self._csr[1]) // 2, self.build_stats.extra)
 
     def __repr__(self) -> str:
         return (super().__repr__()[:-1] + f", cluster_size={self._size}, "
-                f"levels={self._n_levels}, smooth={self._smooth})")
+                f"levels={self._n_levels}, smooth={self._smooth}, "
+                f"landmarks={self._n_landmarks})")
 
     @property
     def cluster_size(self) -> int:
@@ -1259,6 +1297,11 @@ class HPAStar(GridPlanner):
     def smooth(self) -> bool:
         """Whether refined paths are smoothed."""
         return self._smooth
+
+    @property
+    def landmarks(self) -> int:
+        """Number of landmarks of the abstract search's heuristic."""
+        return self._n_landmarks
 
     # -- the build ---------------------------------------------------------------------------
     #
@@ -1302,7 +1345,54 @@ class HPAStar(GridPlanner):
         self._up: list[dict[str, Any]] = []
         for _ in range(1, self._n_levels):
             self._up.append(self._level(len(self._up) + 2, None, None))
+        self._lm = self._landmarks()
         self.last_update: dict[str, Any] = {}
+
+    def _top(self) -> tuple[tuple, np.ndarray, np.ndarray, np.ndarray]:
+        """The top level's CSR arrays, node rows, node columns and node cells."""
+        if self._up:
+            top = self._up[-1]
+            return top["csr"], top["node_r"], top["node_c"], top["node_cells"]
+        return self._csr, self._node_r, self._node_c, self._node_cells
+
+    def _landmarks(self) -> np.ndarray:
+        """Distances from ``landmarks`` nodes of the top level to all of its nodes (shape
+        (nodes, landmarks), inf where unreached), for the ALT bound of the abstract search
+        (Goldberg and Harrelson, SODA 2005).
+
+        The abstract graph is undirected and the start and goal edges create no shortcut
+        between its nodes (they are in-cluster distances, which the intra edges already
+        bound), so for a landmark ``L`` and any node ``v``, ``|d(L, goal) - d(L, v)|`` is at
+        most ``d(v, goal)``: a consistent lower bound, and the search's heuristic is the
+        larger of it and the grid distance. The octile distance alone is loose where the
+        abstract path drags along entrances (every edge costs more than its ends' grid
+        distance): on the long scenarios of random512-10-0 at clusters of 10 the top level
+        closed about 3 times fewer nodes with 8 landmarks. Landmarks are picked farthest
+        first: each the node farthest (in the graph) from those picked before, the first
+        the farthest from node 0. One Dijkstra over the top level each, at build time and,
+        after an edit, at the next query (so that a batch of edits pays once).
+        """
+        csr, node_r, node_c, _ = self._top()
+        n = len(node_r)
+        lm = np.full((n, min(self._n_landmarks, n)), np.inf)
+        none, seed_w = np.empty((n, 0)), np.zeros(1)
+
+        def distances(source: int) -> np.ndarray:
+            g = _abstract_search(*csr, node_r, node_c, np.array([source], np.int64), seed_w,
+                                 _NO_IDS, _NO_W, np.inf, _NONE, _NONE, _H_ZERO, none,
+                                 _NONE)[1]
+            return g[:n]
+
+        # The reached node farthest from node 0 first, then each time the one farthest
+        # from the landmarks so far (nodes no landmark reaches are skipped).
+        if lm.shape[1] == 0:
+            return lm
+        near = distances(0)
+        for j in range(lm.shape[1]):
+            at = int(np.argmax(np.where(np.isfinite(near), near, -1.0)))
+            lm[:, j] = distances(at)
+            near = lm[:, j] if j == 0 else np.minimum(near, lm[:, j])
+        return lm
 
     def _assemble(self) -> None:
         """The abstract graph's CSR arrays from the per-cluster and per-group pieces."""
@@ -1377,7 +1467,8 @@ class HPAStar(GridPlanner):
                 self._rptr, self._blocked)
         n_pairs = np.diff(self._nptr) * (np.diff(self._nptr) - 1) // 2
         path_cells = len(self._paths) - int(n_pairs.sum()) - self._n_clusters
-        size = sum(a.nbytes for a in kept[0]) + sum(a.nbytes for a in kept[1:])
+        size = sum(a.nbytes for a in kept[0]) + sum(a.nbytes for a in kept[1:]) + \
+            self._lm.nbytes
         upper = []
         for up in self._up:
             size += sum(a.nbytes for a in up["csr"]) + sum(
@@ -1389,6 +1480,7 @@ class HPAStar(GridPlanner):
         return {"clusters": int(self._n_clusters), "entrances": len(self._runs),
                 "transitions": self._n_inter, "intra_edges": self._n_intra,
                 "dropped_intra_edges": self._dropped, **self._build_counts,
+                "landmarks": int(self._lm.shape[1]),
                 "path_cells": path_cells, "upper_levels": upper, "bytes": int(size)}
 
     # -- map edits ---------------------------------------------------------------------------
@@ -1477,6 +1569,7 @@ class HPAStar(GridPlanner):
             k_up = np.unique(around // n_c // per * old["n_c"] + around % n_c // per)
             self._up[i] = self._level(i + 2, old, k_up)
             redone.append(len(k_up))
+        self._lm = None  # stale: the next query recomputes it
         self.last_update = {"clusters": len(redo), "groups": len(groups),
                             "upper_clusters": redone, "time_s": time.perf_counter() - t0}
 
@@ -1601,17 +1694,15 @@ class HPAStar(GridPlanner):
             t_ids = np.arange(nptr[kup_t], nptr[kup_t + 1])[ok_t]
             s_w, t_w = d_s[ok_s], d_t[ok_t]
             lifts.append((s_parent, t_parent, via))
-        top = self._up[-1] if self._up else None
-        csr = top["csr"] if top else self._csr
-        node_r = top["node_r"] if top else self._node_r
-        node_c = top["node_c"] if top else self._node_c
+        csr, node_r, node_c, top_cells = self._top()
         n = len(node_r)
+        if self._lm is None:
+            self._lm = self._landmarks()
         code, g, parent, order, top_exp, a_gen = _abstract_search(
             *csr, node_r, node_c, s_ids, s_w, t_ids, t_w, direct, goal[0], goal[1],
-            self.rule.heuristic_code, budget)
+            self.rule.heuristic_code, self._lm, budget)
         a_exp += int(top_exp)
         closed = order[:top_exp]
-        top_cells = top["node_cells"] if top else self._node_cells
         visited = flat_to_cells(top_cells[closed[closed < n]], cols)
         counters = {"abstract_expansions": a_exp}
         if code != SOLVED_CODE:

@@ -425,6 +425,58 @@ def test_shortest_grid_paths_exist_exactly_when_csgraph_says_so(seed):
     assert found > 0
 
 
+@pytest.mark.parametrize("seed", range(6))
+def test_landmark_distances_against_networkx(seed):
+    grid, size, rule = random_grid(300 + seed)
+    hpa = HPAStar(grid, cluster_size=size, levels=1, connectivity=rule[0],
+                  corner_cutting=rule[1])
+    graph = hpa.abstract_graph()
+    n = graph.number_of_nodes()
+    lm = hpa._lm
+    assert lm.shape == (n, min(8, n)) and hpa.build_stats.extra["landmarks"] == lm.shape[1]
+    for j in range(lm.shape[1]):
+        at = int(np.argmin(lm[:, j]))
+        want = nx.single_source_dijkstra_path_length(graph, at)
+        for v in range(n):
+            if v in want:
+                w = want[v] / grid.resolution
+                assert abs(lm[v, j] - w) <= 1e-9 * max(1.0, w), (j, v)
+            else:
+                assert lm[v, j] == math.inf
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_landmarks_change_no_abstract_cost(seed):
+    """The landmark bound is a lower bound: with or without it the abstract search finds an
+    abstract path of the same (optimal) cost, and it closes no more nodes with it."""
+    grid, size, rule = random_grid(400 + seed)
+    opts = dict(cluster_size=size, levels=1 + seed % 2, connectivity=rule[0],
+                corner_cutting=rule[1], smooth=False)
+    plain, alt = HPAStar(grid, landmarks=0, **opts), HPAStar(grid, landmarks=3, **opts)
+    assert plain._lm.shape[1] == 0
+    closed_plain = closed_alt = 0
+    for s, g in free_pairs(grid, 20, seed):
+        a, b = plain.query(world(s), world(g)), alt.query(world(s), world(g))
+        assert a.status is b.status
+        if a.ok:
+            want = a.stats.extra["unsmoothed_cost"]
+            assert abs(b.stats.extra["unsmoothed_cost"] - want) <= 1e-9 * max(1.0, want)
+            closed_plain += a.stats.extra["abstract_expansions"]
+            closed_alt += b.stats.extra["abstract_expansions"]
+    assert closed_alt <= closed_plain
+
+
+def test_landmarks_option():
+    grid = OccupancyGrid(np.zeros((40, 40), bool))
+    assert HPAStar(grid, cluster_size=10).landmarks == 8
+    few = HPAStar(grid, cluster_size=20, levels=1, landmarks=50)
+    assert few._lm.shape == (len(few._node_cells), len(few._node_cells))  # at most one per node
+    assert "landmarks=50" in repr(few)
+    for bad in (-1, 2.5, "8", True):
+        with pytest.raises(InvalidOptionError, match="landmarks"):
+            HPAStar(grid, landmarks=bad)
+
+
 # -- map edits ----------------------------------------------------------------------------
 
 
@@ -436,6 +488,11 @@ def same_planner(a: HPAStar, b: HPAStar) -> None:
     np.testing.assert_array_equal(a._paths, b._paths)
     np.testing.assert_array_equal(a._pptr, b._pptr)
     np.testing.assert_array_equal(a.grid.blocked, b.grid.blocked)
+    # an edit leaves the landmark distances to the next query: compare them as it sees them
+    for p in (a, b):
+        if p._lm is None:
+            p._lm = p._landmarks()
+    np.testing.assert_array_equal(a._lm, b._lm)
     assert len(a._up) == len(b._up)
     for up_a, up_b in zip(a._up, b._up, strict=True):
         for key in ("node_cells", "nptr", "ids", "owner", "dist", "dptr", "paths", "pptr"):
