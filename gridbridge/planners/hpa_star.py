@@ -60,8 +60,9 @@ level l (and the start-goal distance inside a shared cluster). Then:
    bound every node's distance to the goal from below by the triangle inequality (ALT,
    Goldberg and Harrelson 2005; ``landmarks``, :meth:`HPAStar._landmarks`). The grid
    distance alone is loose where the abstract path drags along entrances; with 8
-   landmarks the top level closed 1.7-7 times fewer nodes on the long scenarios of the
-   512 x 512 Moving AI maps, and the queries were 1.6-2.9 times faster.
+   landmarks a query made 1.8-6.8 times fewer expansions on the long scenarios of the
+   512 x 512 Moving AI maps, and the queries were 1.5-4 times faster
+   (``benchmarks/suites/hpa_star.toml``, with and without them).
    (:func:`polyplan.kernels.csr.best_first` would run the same search with the Euclidean
    distance, a weaker bound here: on the four 512 x 512 Moving AI maps it expanded up to
    1.6 times as many abstract nodes and took 1.8 to 2.3 times as long, overlay
@@ -1187,9 +1188,9 @@ class HPAStar(GridPlanner):
         docstring).
     landmarks : int, default 8
         Landmarks of the top level's ALT heuristic (0: the grid distance alone). The paths
-        are the same for every value (up to ties); the search closes 1.7-7 times fewer
-        abstract nodes with 8 on the long scenarios of the 512 x 512 Moving AI maps at
-        clusters of 10, and answers 1.6-2.9 times faster. Each landmark costs one
+        are the same for every value (up to ties); a query makes 1.8-6.8 times fewer
+        expansions with 8 on the long scenarios of the 512 x 512 Moving AI maps at
+        clusters of 10, and answers 1.5-4 times faster. Each landmark costs one
         Dijkstra over the top level when it is built or edited (about 5 ms at clusters of
         10 on 512 x 512, two levels) and one float per top-level node.
     connectivity : {4, 8}, default 8
@@ -1366,11 +1367,12 @@ class HPAStar(GridPlanner):
         most ``d(v, goal)``: a consistent lower bound, and the search's heuristic is the
         larger of it and the grid distance. The octile distance alone is loose where the
         abstract path drags along entrances (every edge costs more than its ends' grid
-        distance): on the long scenarios of random512-10-0 at clusters of 10 the top level
-        closed about 3 times fewer nodes with 8 landmarks. Landmarks are picked farthest
-        first: each the node farthest (in the graph) from those picked before, the first
-        the farthest from node 0. One Dijkstra over the top level each, at build time and,
-        after an edit, at the next query (so that a batch of edits pays once).
+        distance): on the long scenarios of random512-10-0 at clusters of 10 a query made
+        1.8 times fewer expansions with 8 landmarks, in the maze 6.8 times. Landmarks are
+        picked farthest first: each the node farthest (in the graph) from those picked
+        before, the first the farthest from node 0. One Dijkstra over the top level each,
+        at build time and, after an edit, at the next query (so that a batch of edits pays
+        once).
         """
         csr, node_r, node_c, _ = self._top()
         n = len(node_r)
