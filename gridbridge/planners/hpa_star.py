@@ -1191,8 +1191,9 @@ class HPAStar(GridPlanner):
         are the same for every value (up to ties); a query makes 1.8-6.8 times fewer
         expansions with 8 on the long scenarios of the 512 x 512 Moving AI maps at
         clusters of 10, and answers 1.5-4 times faster. Each landmark costs one
-        Dijkstra over the top level when it is built or edited (about 5 ms at clusters of
-        10 on 512 x 512, two levels) and one float per top-level node.
+        Dijkstra over the top level in the build and in the first query after an edit
+        (about 5 ms at clusters of 10 on 512 x 512, two levels) and one float per
+        top-level node.
     connectivity : {4, 8}, default 8
     corner_cutting : bool, default False
         The movement rule (:class:`~gridbridge.moves.MovementRule`) of every step, of the
@@ -1385,10 +1386,10 @@ class HPAStar(GridPlanner):
                                  _NONE)[1]
             return g[:n]
 
-        # The reached node farthest from node 0 first, then each time the one farthest
-        # from the landmarks so far (nodes no landmark reaches are skipped).
         if lm.shape[1] == 0:
             return lm
+        # The reached node farthest from node 0 first, then each time the one farthest
+        # from the landmarks so far (nodes no landmark reaches are skipped).
         near = distances(0)
         for j in range(lm.shape[1]):
             at = int(np.argmax(np.where(np.isfinite(near), near, -1.0)))
@@ -1494,9 +1495,11 @@ class HPAStar(GridPlanner):
         scanned again, and the in-cluster distances are recomputed for the edited clusters
         and for their neighbours whose transitions changed; every other cluster keeps its
         tables. The abstract graph's arrays are then re-assembled (linear in their size, no
-        search). Afterwards the planner answers exactly as one freshly built on the edited
-        map. ``grid`` becomes the edited grid; ``last_update`` says how many clusters and
-        groups of inter edges were redone, and the time it took.
+        search); the landmark distances are left to the next query (one Dijkstra over the
+        top level per landmark, so a batch of edits pays them once). Afterwards the planner
+        answers exactly as one freshly built on the edited map. ``grid`` becomes the
+        edited grid; ``last_update`` says how many clusters and groups of inter edges were
+        redone, and the time it took (the landmarks not included).
 
         Parameters
         ----------
