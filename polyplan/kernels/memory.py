@@ -5,7 +5,8 @@ expansion waiting for the records of the cells it generates: each lies in a diff
 line of an array of several megabytes. The addresses are all known as soon as the node's own
 record is read, so :func:`prefetch` asks for every one of them first, and the loads overlap
 instead of following one another (on the 512 x 512 Moving AI random map, 5-10 % off a JPS+
-query; ``benchmarks/suites/jps_plus.toml``).
+query, measured in alternating runs with and without it; no change on the maze and room
+maps, where each record read waits for the one before).
 
 Numba has no prefetch of its own; this is LLVM's ``llvm.prefetch`` intrinsic, which compiles
 to one hint instruction (``prefetcht0`` on x86-64, ``prfm`` on ARM) and never faults.
